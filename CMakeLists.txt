@@ -1,0 +1,63 @@
+# fingerforge: designs parallel-jaw gripper fingers in simulation.
+# Layout: core/ (library + CLI), engines/ (physics plugins), plugins/ (fingers, optimizers),
+# scenarios/, tests/, docs/.
+cmake_minimum_required(VERSION 3.25)
+project(fingerforge VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(FF_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(DEFINED ENV{CI})
+  set(FF_WERROR ON)
+endif()
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FF_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(FF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Every plugin (engines, finger generators, optimizers) lands in one folder of the build tree;
+# the registry searches it first (see core/src/registry.cpp).
+set(FF_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
+set(FF_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/lib/fingerforge/plugins)
+file(MAKE_DIRECTORY ${FF_PLUGIN_BUILD_DIR})
+
+find_package(Eigen3 3.4 REQUIRED CONFIG)
+find_package(yaml-cpp REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(urdfdom REQUIRED CONFIG)
+find_package(TBB REQUIRED CONFIG)
+find_package(PkgConfig REQUIRED)
+find_program(OPENSCAD_EXECUTABLE openscad)
+
+# A plugin is a MODULE library placed in the plugin folder.
+function(ff_add_plugin target)
+  add_library(${target} MODULE ${ARGN})
+  target_link_libraries(${target} PRIVATE fingerforge)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${target}
+    LIBRARY_OUTPUT_DIRECTORY ${FF_PLUGIN_BUILD_DIR}
+    CXX_VISIBILITY_PRESET hidden)
+  install(TARGETS ${target} LIBRARY DESTINATION lib/fingerforge/plugins)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(engines)
+add_subdirectory(plugins)
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

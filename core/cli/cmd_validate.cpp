@@ -1,0 +1,113 @@
+// `fingerforge validate SCENARIO`: parses and checks a scenario, loads its solids and prints
+// the figures a user checks against their task (sizes in mm, mass in g, stroke, force, grasps).
+#include "common.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/registry.hpp"
+#include "fingerforge/scenario.hpp"
+#include "fingerforge/units.hpp"
+
+namespace ff::cli {
+
+using namespace units;
+
+Command add_validate_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("validate", "Check a scenario file and print its summary");
+  auto file = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  sub->add_option("SCENARIO", *file, "Scenario YAML file")->required();
+  sub->add_flag("--json", *json, "Print one JSON object on stdout");
+  return {sub, [=] {
+            const Scenario s = load_scenario(*file);
+            const TriMesh object = load_solid(s.object.mesh, "object");
+            const Aabb box = bounding_box(object);
+            const double volume_m3 = signed_volume(object);
+            std::optional<Aabb> fixture_box;
+            if (s.fixture.mesh) fixture_box = bounding_box(load_solid(*s.fixture.mesh, "fixture"));
+            const Registry& reg = Registry::global();
+            if (!reg.names(PluginKind::Engine).empty()) reg.require(PluginKind::Engine, s.engine.name);
+
+            nlohmann::json sweeps = nlohmann::json::object();
+            for (const auto& ax : s.sweeps) {
+              const double f = ax.angular() ? kRadToDeg : kMToMm;
+              sweeps[ax.axis] = {{"min", ax.min * f}, {"step", ax.step * f}, {"max", ax.max * f}, {"grasps", ax.samples()},
+                                 {"unit", ax.angular() ? "deg" : "mm"}};
+            }
+            auto shape = [](const FingerShape& f) {
+              return nlohmann::json{{"shape", to_string(f.kind)},
+                                    {"size_mm", {f.thickness_m * kMToMm, f.width_m * kMToMm, f.length_m * kMToMm}}};
+            };
+            nlohmann::json out{
+                {"scenario", s.name},
+                {"file", *file},
+                {"object",
+                 {{"mesh", s.object.mesh.string()},
+                  {"triangles", object.triangle_count()},
+                  {"bbox_min_mm", mm3(box.min)},
+                  {"bbox_max_mm", mm3(box.max)},
+                  {"bbox_size_mm", mm3(box.size())},
+                  {"volume_mm3", volume_m3 * 1e9},
+                  {"mass_g", s.object.mass_kg * kKgToG},
+                  {"pose", pose_json(s.object.X_WO)}}},
+                {"fixture", fixture_box ? nlohmann::json{{"mesh", s.fixture.mesh->string()},
+                                                         {"bbox_size_mm", mm3(fixture_box->size())},
+                                                         {"pose", pose_json(s.fixture.X_WF)}}
+                                        : nlohmann::json("ground plane")},
+                {"material", {{"friction_finger_object", s.material.mu_finger_object},
+                              {"friction_object_fixture", s.material.mu_object_fixture}}},
+                {"gripper", {{"urdf", s.gripper.urdf.string()},
+                             {"stroke_mm", s.gripper.stroke_m * kMToMm},
+                             {"force_n", s.gripper.force_N},
+                             {"finger_mass_g", s.gripper.finger_mass_kg * kKgToG}}},
+                {"fingers", {{"left", shape(s.fingers.left)}, {"right", shape(s.fingers.right)},
+                             {"method", s.fingers.method}, {"tcp_depth_mm", s.fingers.tcp_depth_m * kMToMm}}},
+                {"nominal_grasp", pose_json(s.X_OT_nominal)},
+                {"engine", {{"name", s.engine.name}, {"settings", s.engine.settings}}},
+                {"experiments",
+                 {{"sweeps", sweeps},
+                  {"sweep_grasps", s.sweep_grasp_count()},
+                  {"evaluation_grasps", s.quality.evaluation.grasps},
+                  {"robustness_grasps", s.quality.robustness.grasps}}},
+                {"quality_weights", s.quality.weights},
+                {"seed", s.seed}};
+            if (s.fingers.pfo) {
+              nlohmann::json params = nlohmann::json::array();
+              for (const auto& p : s.fingers.pfo->params)
+                params.push_back({{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"min", p.min}, {"max", p.max},
+                                  {"fixed", p.fixed}});
+              out["fingers"]["pfo"] = {{"script", s.fingers.pfo->script.string()}, {"parameters", params}};
+            }
+            if (*json) {
+              std::cout << out.dump(2) << '\n';
+              return kExitOk;
+            }
+            const Vec3 sz = box.size() * kMToMm;
+            std::printf("scenario %s (%s): valid\n", s.name.c_str(), file->c_str());
+            std::printf("  object: %s, %zu triangles, bbox %.2f x %.2f x %.2f mm, volume %.1f mm3, mass %.1f g\n",
+                        s.object.mesh.filename().c_str(), object.triangle_count(), sz.x(), sz.y(), sz.z(), volume_m3 * 1e9,
+                        s.object.mass_kg * kKgToG);
+            if (fixture_box) {
+              const Vec3 fz = fixture_box->size() * kMToMm;
+              std::printf("  fixture: %s, bbox %.2f x %.2f x %.2f mm\n", s.fixture.mesh->filename().c_str(), fz.x(), fz.y(), fz.z());
+            }
+            std::printf("  friction finger-object %.2f, object-fixture %.2f\n", s.material.mu_finger_object,
+                        s.material.mu_object_fixture);
+            std::printf("  gripper: stroke %.1f mm, force %.1f N, finger mass %.1f g\n", s.gripper.stroke_m * kMToMm,
+                        s.gripper.force_N, s.gripper.finger_mass_kg * kKgToG);
+            std::printf("  fingers: left %s, right %s, method %s\n", out["fingers"]["left"].dump().c_str(),
+                        out["fingers"]["right"].dump().c_str(), s.fingers.method.c_str());
+            std::printf("  nominal grasp (TCP in object): %s\n", out["nominal_grasp"].dump().c_str());
+            std::printf("  engine: %s\n", s.engine.name.c_str());
+            std::printf("  experiments: %d sweep grasps (", s.sweep_grasp_count());
+            bool first = true;
+            for (const auto& ax : s.sweeps) {
+              std::printf("%s%s %d", first ? "" : ", ", ax.axis.c_str(), ax.samples());
+              first = false;
+            }
+            std::printf("), evaluation %d grasps, robustness %d grasps\n", s.quality.evaluation.grasps,
+                        s.quality.robustness.grasps);
+            return kExitOk;
+          }};
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,72 @@
+// The plugin registry: finds plugin shared objects, checks their handshake, and creates
+// instances by kind and name. A plugin that fails any check is refused with the reason and the
+// others still load.
+#pragma once
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fingerforge/plugin_api.hpp"
+
+namespace ff {
+
+enum class PluginKind { Engine = FF_PLUGIN_ENGINE, Fingers = FF_PLUGIN_FINGERS, Optimizer = FF_PLUGIN_OPTIMIZER };
+const char* to_string(PluginKind k);
+
+struct PluginInfo {
+  PluginKind kind;
+  std::string name, version, description;
+  std::vector<std::string> capabilities;
+  std::filesystem::path path;
+  const ff_plugin_descriptor* descriptor = nullptr;
+  bool has(const std::string& capability) const;
+};
+
+struct PluginRefusal {
+  std::filesystem::path path;
+  std::string reason;
+};
+
+/// An instance created by a plugin, destroyed by the same plugin.
+template <class T>
+using PluginPtr = std::unique_ptr<T, void (*)(void*)>;
+
+class Registry {
+ public:
+  Registry() = default;
+  ~Registry();
+  Registry(const Registry&) = delete;
+  Registry& operator=(const Registry&) = delete;
+
+  /// Build tree's plugin folder, the install prefix's, then each entry of FINGERFORGE_PLUGIN_PATH.
+  static std::vector<std::filesystem::path> default_search_path();
+  /// The registry of the default search path, loaded once per process.
+  static Registry& global();
+
+  /// Loads every `*.so` in each folder (non-existent folders are skipped), in name order.
+  void scan(const std::vector<std::filesystem::path>& folders);
+  /// Loads one file; returns false and records a refusal when it is not a valid plugin.
+  bool load(const std::filesystem::path& file);
+
+  const std::vector<PluginInfo>& plugins() const { return plugins_; }
+  const std::vector<PluginRefusal>& refusals() const { return refusals_; }
+  const PluginInfo* find(PluginKind kind, const std::string& name) const;
+  /// Like find, but an InputError listing the known names of that kind when there is none.
+  const PluginInfo& require(PluginKind kind, const std::string& name) const;
+  std::vector<std::string> names(PluginKind kind) const;
+
+  /// Creates an instance of the named plugin; T must be the kind's interface.
+  template <class T>
+  PluginPtr<T> create(PluginKind kind, const std::string& name) const {
+    const PluginInfo& info = require(kind, name);
+    return PluginPtr<T>(static_cast<T*>(info.descriptor->create()), info.descriptor->destroy);
+  }
+
+ private:
+  std::vector<PluginInfo> plugins_;
+  std::vector<PluginRefusal> refusals_;
+  std::vector<void*> handles_;
+};
+
+}  // namespace ff

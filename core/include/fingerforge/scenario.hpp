@@ -1,0 +1,169 @@
+// A scenario: everything fingerforge needs to design fingers for one object and one task.
+// Parsed from YAML (lengths mm, angles deg, masses g, forces N; see docs/scenario.md) and
+// converted to SI here, once. Every field below is SI unless its name says otherwise.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/pose.hpp"
+
+namespace ff {
+
+/// One design parameter of a finger method. `unit` is "mm", "deg" or "" (dimensionless);
+/// values are kept in that unit, because that is what OpenSCAD scripts and users speak.
+struct ParamSpec {
+  std::string name;
+  std::string unit;
+  double start = 0, min = 0, max = 0;
+  bool fixed = false;  ///< held at `start`; the optimizer does not vary it
+};
+
+struct FingerShape {
+  enum class Kind { Block, Round };
+  Kind kind = Kind::Block;
+  double thickness_m = 0.01;  ///< along the closing axis (x of the finger frame); = diameter for round
+  double width_m = 0.01;      ///< across (y); = diameter for round
+  double length_m = 0.05;     ///< along the finger (z)
+};
+const char* to_string(FingerShape::Kind k);
+
+struct ObjectSpec {
+  std::filesystem::path mesh;  ///< .stl, .obj or .scad (rendered through openscad)
+  double mass_kg = 0.05;
+  Pose X_WO = Pose::Identity();  ///< object on its fixture, before settling
+  double collision_cell_m = 0.0005;  ///< voxel size of the convex-part decomposition
+};
+
+struct FixtureSpec {
+  std::optional<std::filesystem::path> mesh;  ///< none: the object rests on the ground plane
+  Pose X_WF = Pose::Identity();
+  double collision_cell_m = 0.001;
+};
+
+struct MaterialSpec {
+  double mu_finger_object = 0.4;
+  double mu_object_fixture = 0.4;
+  double mu_other = 0.4;  ///< gripper–fixture and anything else
+  double restitution = 0.0;
+};
+
+struct GripperSpec {
+  std::filesystem::path urdf;
+  std::string base_link, left_joint, right_joint;  ///< from the URDF
+  double stroke_m = 0.02;     ///< total: the change of the gap between the fingers, open → closed
+  double force_N = 50;        ///< grip force (each finger pushes with this)
+  double finger_mass_kg = 0.05;
+  double closed_gap_m = 0.0;  ///< gap between the finger frames when fully closed
+  double base_size_m[3] = {0.08, 0.04, 0.02};  ///< gripper body box below the finger mounts
+};
+
+struct PfoSpec {
+  std::filesystem::path script;
+  std::vector<ParamSpec> params;
+};
+
+struct IfmSpec {
+  std::vector<ParamSpec> params;  ///< depth, clearance, funnel, smoothing, which fingers
+  double cell_m = 0.0005;         ///< height-field resolution
+};
+
+struct FingersSpec {
+  FingerShape left, right;
+  double tcp_depth_m = 0.01;  ///< distance from the fingertips back to the TCP along the approach axis
+  std::string method = "pfo";  ///< "pfo" or "ifm"
+  std::optional<PfoSpec> pfo;
+  IfmSpec ifm;
+};
+
+struct ProtocolSpec {
+  double time_step_s = 0.001;
+  double settle_s = 0.3;
+  double approach_distance_m = 0.02;
+  double approach_speed_m_s = 0.1;
+  double close_speed_m_s = 0.1;
+  double rest_speed_m_s = 0.002;
+  double rest_timeout_s = 1.0;
+  double lift_distance_m = 0.05;
+  double lift_speed_m_s = 0.1;
+  double hold_s = 0.5;
+  double max_penetration_m = 0.005;
+  double max_speed_m_s = 5.0;
+  double drop_distance_m = 0.01;  ///< object lagging the lift by more than this: dropped
+};
+
+struct AlignmentSpec {
+  double w_lin = 1.0;    ///< per mm
+  double w_ang = 0.25;   ///< per degree
+  double epsilon = 1.0;
+};
+
+struct PerturbationSpec {
+  int grasps = 100;
+  double position_m = 0.003;
+  double angle_rad = 8.0 * 3.14159265358979323846 / 180.0;
+  std::string distribution = "uniform";  ///< or "gaussian"
+};
+
+struct QualitySpec {
+  std::map<std::string, double> weights{{"S", 1}, {"C", 0}, {"R", 0}, {"A", 1}, {"W", 0.1}, {"T", 0.01}, {"V", 0.01}};
+  PerturbationSpec evaluation;
+  PerturbationSpec robustness{0, 0.010, 15.0 * 3.14159265358979323846 / 180.0, "uniform"};
+  double stress_limit_Pa = 25e6;
+  double volume_limit_m3 = 200e-6;
+  double coverage_radius_m = 0.001;
+  double coverage_angle_rad = 15.0 * 3.14159265358979323846 / 180.0;
+};
+
+/// One offset sweep: the nominal grasp offset along one axis of the TCP frame.
+struct SweepAxis {
+  std::string axis;  ///< x, y, z (translation, m) or thx, thy, thz (rotation, rad)
+  double min = 0, step = 0, max = 0;
+  int samples() const;
+  double value(int i) const { return min + step * i; }
+  bool angular() const { return axis.size() == 3; }
+};
+
+struct EngineSpec {
+  std::string name = "ode";
+  std::map<std::string, std::string> settings;
+};
+
+struct OptimizerSpec {
+  std::string name = "nlopt";
+  std::string algorithm = "nelder-mead";
+  int budget = 60;
+  double wall_time_s = 0;  ///< 0: unlimited
+  double tolerance = 1e-3;
+};
+
+struct Scenario {
+  std::filesystem::path file;  ///< the YAML file
+  std::string name;
+  std::string description;
+  ObjectSpec object;
+  FixtureSpec fixture;
+  MaterialSpec material;
+  GripperSpec gripper;
+  FingersSpec fingers;
+  Pose X_OT_nominal = Pose::Identity();  ///< the nominal grasp: TCP pose in the object frame
+  ProtocolSpec protocol;
+  AlignmentSpec alignment;
+  QualitySpec quality;
+  std::vector<SweepAxis> sweeps;
+  EngineSpec engine;
+  OptimizerSpec optimizer;
+  std::uint64_t seed = 1;
+
+  int sweep_grasp_count() const;
+};
+
+/// Parses and validates a scenario file. Throws InputError("file:line:col: field: what was
+/// expected") for unknown keys, missing required keys, wrong types and out-of-range values.
+Scenario load_scenario(const std::filesystem::path& file);
+Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::path& file);
+
+}  // namespace ff

@@ -1,0 +1,356 @@
+#include "fingerforge/scenario.hpp"
+
+#include <urdf_model/model.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/units.hpp"
+#include "yaml_fields.hpp"
+
+namespace ff {
+
+using yaml::Fields;
+using namespace units;
+
+const char* to_string(FingerShape::Kind k) { return k == FingerShape::Kind::Block ? "block" : "round"; }
+
+int SweepAxis::samples() const { return static_cast<int>(std::floor((max - min) / step + 1e-9)) + 1; }
+
+int Scenario::sweep_grasp_count() const {
+  int n = 0;
+  for (const auto& s : sweeps) n += s.samples();
+  return n;
+}
+
+namespace {
+
+std::filesystem::path relative_file(Fields& f, const std::string& key, const std::filesystem::path& dir,
+                                    const std::vector<std::string>& extensions) {
+  const std::string s = f.string(key);
+  const std::filesystem::path p = std::filesystem::path(s).is_absolute() ? std::filesystem::path(s) : dir / s;
+  std::string ext = p.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end()) {
+    std::string list;
+    for (const auto& e : extensions) list += (list.empty() ? "" : ", ") + e;
+    f.fail_key(key, "'" + s + "' has extension '" + ext + "'; one of " + list + " was expected");
+  }
+  if (!std::filesystem::is_regular_file(p)) f.fail_key(key, "file '" + p.string() + "' does not exist");
+  return p;
+}
+
+// A pose in a file: {xyz_mm: [x, y, z], rpy_deg: [roll, pitch, yaw]}, both optional.
+Pose read_pose(Fields f) {
+  const std::vector<double> xyz = f.has("xyz_mm") ? f.numbers("xyz_mm", 3) : std::vector<double>{0, 0, 0};
+  const std::vector<double> rpy = f.has("rpy_deg") ? f.numbers("rpy_deg", 3) : std::vector<double>{0, 0, 0};
+  f.finish({"xyz_mm", "rpy_deg"});
+  return make_pose(Vec3(xyz[0], xyz[1], xyz[2]) * kMmToM, Vec3(rpy[0], rpy[1], rpy[2]) * kDegToRad);
+}
+
+FingerShape read_shape(Fields f) {
+  FingerShape s;
+  const std::string kind = f.choice("shape", {"block", "round"});
+  if (kind == "block") {
+    s.kind = FingerShape::Kind::Block;
+    const auto size = f.numbers("size_mm", 3);
+    for (int i = 0; i < 3; ++i)
+      if (size[i] <= 0) f.fail_key("size_mm", "sizes must be > 0 mm (thickness along closing, width, length)");
+    s.thickness_m = size[0] * kMmToM;
+    s.width_m = size[1] * kMmToM;
+    s.length_m = size[2] * kMmToM;
+  } else {
+    s.kind = FingerShape::Kind::Round;
+    const double d = f.number_in("diameter_mm", 0, 1000, std::nullopt, true) * kMmToM;
+    s.thickness_m = s.width_m = d;
+    s.length_m = f.number_in("length_mm", 0, 10000, std::nullopt, true) * kMmToM;
+  }
+  f.finish();
+  return s;
+}
+
+// Parameters: {name_unit: {start, min, max, fixed}} where the key's suffix is the unit.
+std::vector<ParamSpec> read_params(Fields f) {
+  std::vector<ParamSpec> out;
+  for (const std::string& key : f.keys()) {
+    ParamSpec p;
+    const auto us = key.rfind('_');
+    const std::string suffix = us == std::string::npos ? "" : key.substr(us + 1);
+    if (suffix == "mm" || suffix == "deg") {
+      p.name = key.substr(0, us);
+      p.unit = suffix;
+    } else {
+      p.name = key;
+    }
+    Fields pf = f.map(key);
+    p.start = pf.number("start");
+    p.fixed = pf.boolean("fixed", false);
+    p.min = pf.number("min", p.start);
+    p.max = pf.number("max", p.start);
+    pf.finish();
+    if (p.min > p.max) pf.fail_key("min", "min is greater than max");
+    if (p.start < p.min || p.start > p.max) pf.fail_key("start", "start lies outside [min, max]");
+    out.push_back(p);
+  }
+  f.finish();
+  return out;
+}
+
+PerturbationSpec read_perturbation(Fields f, PerturbationSpec d) {
+  d.grasps = f.integer_in("grasps", 0, 1000000, d.grasps);
+  d.position_m = f.number_in("position_mm", 0, 1000, d.position_m * kMToMm) * kMmToM;
+  d.angle_rad = f.number_in("angle_deg", 0, 180, d.angle_rad * kRadToDeg) * kDegToRad;
+  d.distribution = f.choice("distribution", {"uniform", "gaussian"}, d.distribution);
+  f.finish();
+  return d;
+}
+
+void read_urdf(Fields& gf, GripperSpec& g) {
+  const std::string text = read_file(g.urdf);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(text);
+  } catch (const std::exception& e) {
+    gf.fail_key("urdf", g.urdf.string() + " is not valid URDF (" + e.what() + ")");
+  }
+  if (!model) gf.fail_key("urdf", g.urdf.string() + " is not valid URDF (urdfdom could not parse it)");
+  if (!model->getRoot()) gf.fail_key("urdf", g.urdf.string() + " has no root link");
+  g.base_link = model->getRoot()->name;
+  std::vector<urdf::JointConstSharedPtr> prismatic;
+  for (const auto& [name, j] : model->joints_)
+    if (j->type == urdf::Joint::PRISMATIC) prismatic.push_back(j);
+  if (prismatic.size() != 2)
+    gf.fail_key("urdf", g.urdf.string() + " has " + std::to_string(prismatic.size()) +
+                            " prismatic joints; a parallel gripper with exactly two (one per finger) was expected");
+  // Left is the finger on the −x side of the base (see docs/frames.md).
+  auto origin_x = [](const urdf::JointConstSharedPtr& j) { return j->parent_to_joint_origin_transform.position.x; };
+  if (origin_x(prismatic[0]) > origin_x(prismatic[1])) std::swap(prismatic[0], prismatic[1]);
+  g.left_joint = prismatic[0]->name;
+  g.right_joint = prismatic[1]->name;
+  double travel = 0, effort = 0;
+  for (const auto& j : prismatic) {
+    if (!j->limits) gf.fail_key("urdf", g.urdf.string() + ": joint '" + j->name + "' has no <limit>; lower/upper/effort expected");
+    const double t = j->limits->upper - j->limits->lower;
+    if (!(t > 0)) gf.fail_key("urdf", g.urdf.string() + ": joint '" + j->name + "' has upper <= lower; a positive travel was expected");
+    if (!(j->limits->effort > 0)) gf.fail_key("urdf", g.urdf.string() + ": joint '" + j->name + "' has effort <= 0; the grip force in N was expected");
+    travel += t;
+    effort = j->limits->effort;
+  }
+  g.stroke_m = travel;
+  g.force_N = effort;
+  if (const auto link = model->getLink(prismatic[0]->child_link_name); link && link->inertial)
+    g.finger_mass_kg = link->inertial->mass;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string& text, const std::filesystem::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(yaml::location(file, e.mark) + ": not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull()) throw InputError(file.string() + ": the scenario file is empty");
+  const std::filesystem::path dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  Scenario s;
+  s.file = file;
+  Fields top(root, "", file);
+  s.name = top.string("name");
+  s.description = top.string("description", "");
+  s.seed = static_cast<std::uint64_t>(top.integer_in("seed", 0, 2147483647, 1));
+
+  {
+    Fields f = top.map("object");
+    s.object.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
+    s.object.mass_kg = f.number_in("mass_g", 0, 1e6, std::nullopt, true) * kGToKg;
+    if (f.has("pose")) s.object.X_WO = read_pose(f.map("pose"));
+    s.object.collision_cell_m = f.number_in("collision_cell_mm", 0.05, 10, 0.5, false) * kMmToM;
+    f.finish({"pose"});
+  }
+  if (top.has("fixture")) {
+    Fields f = top.map("fixture");
+    s.fixture.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
+    if (f.has("pose")) s.fixture.X_WF = read_pose(f.map("pose"));
+    s.fixture.collision_cell_m = f.number_in("collision_cell_mm", 0.05, 10, 1.0) * kMmToM;
+    f.finish({"pose"});
+  } else {
+    top.node("fixture", false);
+  }
+  if (top.has("material")) {
+    Fields f = top.map("material");
+    s.material.mu_finger_object = f.number_in("friction_finger_object", 0, 10, 0.4);
+    s.material.mu_object_fixture = f.number_in("friction_object_fixture", 0, 10, s.material.mu_finger_object);
+    s.material.mu_other = f.number_in("friction_other", 0, 10, s.material.mu_object_fixture);
+    s.material.restitution = f.number_in("restitution", 0, 1, 0.0);
+    f.finish();
+  } else {
+    top.node("material", false);
+  }
+  {
+    Fields f = top.map("gripper");
+    s.gripper.urdf = relative_file(f, "urdf", dir, {".urdf"});
+    read_urdf(f, s.gripper);
+    if (f.has("stroke_mm")) s.gripper.stroke_m = f.number_in("stroke_mm", 0, 1000, std::nullopt, true) * kMmToM;
+    else f.node("stroke_mm", false);
+    if (f.has("force_n")) s.gripper.force_N = f.number_in("force_n", 0, 100000, std::nullopt, true);
+    else f.node("force_n", false);
+    if (f.has("finger_mass_g")) s.gripper.finger_mass_kg = f.number_in("finger_mass_g", 0, 1e5, std::nullopt, true) * kGToKg;
+    else f.node("finger_mass_g", false);
+    s.gripper.closed_gap_m = f.number_in("closed_gap_mm", 0, 1000, 0.0) * kMmToM;
+    f.finish();
+  }
+  {
+    Fields f = top.map("fingers");
+    Fields base = f.map("base");
+    s.fingers.left = read_shape(base.map("left"));
+    s.fingers.right = read_shape(base.map("right"));
+    base.finish();
+    s.fingers.tcp_depth_m = f.number_in("tcp_depth_mm", 0, 1000, 10.0) * kMmToM;
+    s.fingers.method = f.choice("method", {"pfo", "ifm"}, "pfo");
+    if (f.has("pfo")) {
+      Fields pf = f.map("pfo");
+      PfoSpec pfo;
+      pfo.script = relative_file(pf, "script", dir, {".scad"});
+      pfo.params = read_params(pf.map("parameters"));
+      pf.finish();
+      s.fingers.pfo = pfo;
+    } else {
+      f.node("pfo", false);
+    }
+    if (f.has("ifm")) {
+      Fields inf = f.map("ifm");
+      s.fingers.ifm.cell_m = inf.number_in("cell_mm", 0.05, 5, 0.5) * kMmToM;
+      if (inf.has("parameters")) s.fingers.ifm.params = read_params(inf.map("parameters"));
+      else inf.node("parameters", false);
+      inf.finish();
+    } else {
+      f.node("ifm", false);
+    }
+    if (s.fingers.method == "pfo" && !s.fingers.pfo) f.fail_key("method", "method is pfo but no fingers.pfo section is given");
+    f.finish();
+  }
+  {
+    Fields f = top.map("grasp");
+    s.X_OT_nominal = read_pose(f.map("nominal"));
+    f.finish();
+  }
+  if (top.has("protocol")) {
+    Fields f = top.map("protocol");
+    ProtocolSpec& p = s.protocol;
+    p.time_step_s = f.number_in("time_step_ms", 0.01, 20, 1.0) * 1e-3;
+    p.settle_s = f.number_in("settle_s", 0, 10, p.settle_s);
+    p.approach_distance_m = f.number_in("approach_mm", 0, 1000, 20) * kMmToM;
+    p.approach_speed_m_s = f.number_in("approach_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+    p.close_speed_m_s = f.number_in("close_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+    p.rest_speed_m_s = f.number_in("rest_speed_mm_s", 0, 1000, 2, true) * kMmToM;
+    p.rest_timeout_s = f.number_in("rest_timeout_s", 0, 100, p.rest_timeout_s, true);
+    p.lift_distance_m = f.number_in("lift_mm", 0, 1000, 50, true) * kMmToM;
+    p.lift_speed_m_s = f.number_in("lift_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+    p.hold_s = f.number_in("hold_s", 0, 100, p.hold_s);
+    p.max_penetration_m = f.number_in("max_penetration_mm", 0, 100, 5, true) * kMmToM;
+    p.max_speed_m_s = f.number_in("max_speed_m_s", 0, 1000, p.max_speed_m_s, true);
+    p.drop_distance_m = f.number_in("drop_distance_mm", 0, 1000, 10, true) * kMmToM;
+    f.finish();
+  } else {
+    top.node("protocol", false);
+  }
+  if (top.has("alignment")) {
+    Fields f = top.map("alignment");
+    s.alignment.w_lin = f.number_in("w_lin", 0, 1e6, 1.0);
+    s.alignment.w_ang = f.number_in("w_ang", 0, 1e6, 0.25);
+    s.alignment.epsilon = f.number_in("epsilon", 0, 1e6, 1.0, true);
+    f.finish();
+  } else {
+    top.node("alignment", false);
+  }
+  if (top.has("quality")) {
+    Fields f = top.map("quality");
+    if (f.has("weights")) {
+      Fields w = f.map("weights");
+      for (const char* k : {"S", "C", "R", "A", "W", "T", "V"}) s.quality.weights[k] = w.number_in(k, 0, 1000, s.quality.weights[k]);
+      w.finish();
+    } else {
+      f.node("weights", false);
+    }
+    if (f.has("evaluation")) s.quality.evaluation = read_perturbation(f.map("evaluation"), s.quality.evaluation);
+    else f.node("evaluation", false);
+    if (f.has("robustness")) s.quality.robustness = read_perturbation(f.map("robustness"), s.quality.robustness);
+    else f.node("robustness", false);
+    s.quality.stress_limit_Pa = f.number_in("stress_limit_mpa", 0, 1e6, 25, true) * 1e6;
+    s.quality.volume_limit_m3 = f.number_in("volume_limit_cm3", 0, 1e9, 200, true) * 1e-6;
+    s.quality.coverage_radius_m = f.number_in("coverage_radius_mm", 0, 1000, 1, true) * kMmToM;
+    s.quality.coverage_angle_rad = f.number_in("coverage_angle_deg", 0, 180, 15, true) * kDegToRad;
+    f.finish();
+  } else {
+    top.node("quality", false);
+  }
+  if (top.has("experiments")) {
+    Fields f = top.map("experiments");
+    if (f.has("sweeps")) {
+      Fields sw = f.map("sweeps");
+      const std::vector<std::pair<std::string, std::string>> axes{
+          {"x_mm", "x"}, {"y_mm", "y"}, {"z_mm", "z"}, {"thx_deg", "thx"}, {"thy_deg", "thy"}, {"thz_deg", "thz"}};
+      for (const auto& [key, axis] : axes) {
+        if (!sw.has(key)) {
+          sw.node(key, false);
+          continue;
+        }
+        Fields a = sw.map(key);
+        SweepAxis ax;
+        ax.axis = axis;
+        const double to_si = axis.size() == 3 ? kDegToRad : kMmToM;
+        ax.min = a.number("min") * to_si;
+        ax.step = a.number("step") * to_si;
+        ax.max = a.number("max") * to_si;
+        if (!(ax.step > 0)) a.fail_key("step", "step must be > 0");
+        if (ax.min > ax.max) a.fail_key("min", "min is greater than max");
+        a.finish();
+        s.sweeps.push_back(ax);
+      }
+      sw.finish();
+    } else {
+      f.node("sweeps", false);
+    }
+    f.finish();
+  } else {
+    top.node("experiments", false);
+  }
+  if (top.has("engine")) {
+    Fields f = top.map("engine");
+    s.engine.name = f.string("name", "ode");
+    if (f.has("settings")) {
+      const YAML::Node set = f.node("settings");
+      if (!set.IsMap()) f.fail_key("settings", "a map of setting: value was expected");
+      for (const auto& kv : set) {
+        if (!kv.second.IsScalar()) f.fail(kv.second, f.field("settings." + kv.first.as<std::string>()), "a scalar value was expected");
+        s.engine.settings[kv.first.as<std::string>()] = kv.second.Scalar();
+      }
+    } else {
+      f.node("settings", false);
+    }
+    f.finish();
+  } else {
+    top.node("engine", false);
+  }
+  if (top.has("optimizer")) {
+    Fields f = top.map("optimizer");
+    s.optimizer.name = f.string("name", "nlopt");
+    s.optimizer.algorithm = f.string("algorithm", "nelder-mead");
+    s.optimizer.budget = f.integer_in("budget", 1, 1000000, 60);
+    s.optimizer.wall_time_s = f.number_in("wall_time_s", 0, 1e7, 0);
+    s.optimizer.tolerance = f.number_in("tolerance", 0, 1, 1e-3, true);
+    f.finish();
+  } else {
+    top.node("optimizer", false);
+  }
+  top.finish();
+  return s;
+}
+
+Scenario load_scenario(const std::filesystem::path& file) { return parse_scenario(read_file(file), file); }
+
+}  // namespace ff

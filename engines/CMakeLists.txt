@@ -1,0 +1,1 @@
+# engines: one MODULE library per physics backend

@@ -1,0 +1,1 @@
+# plugins: finger generators and optimizers
