@@ -1,1 +1,2 @@
-# engines: one MODULE library per physics backend
+# One MODULE library per physics backend; a new engine is a new folder here.
+add_subdirectory(ode)

@@ -40,5 +40,6 @@ struct Command {
 Command add_plugins_command(CLI::App& app);
 Command add_mesh_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
+Command add_simulate_command(CLI::App& app);
 
 }  // namespace ff::cli

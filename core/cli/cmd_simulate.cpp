@@ -1,0 +1,55 @@
+// `fingerforge simulate SCENARIO`: one grasp (the nominal one, or offset from it) with the
+// scenario's base fingers; prints the grasp record, optionally records the trajectory.
+#include <fstream>
+#include <sstream>
+
+#include "common.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/registry.hpp"
+#include "fingerforge/units.hpp"
+#include "session.hpp"
+
+namespace ff::cli {
+
+using namespace units;
+
+Command add_simulate_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("simulate", "Simulate one grasp (nominal, or --offset from it) and print its record");
+  auto opt = std::make_shared<SessionOptions>();
+  auto offset = std::make_shared<std::string>();
+  auto record = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  add_session_options(*sub, *opt);
+  sub->add_option("--offset", *offset, "Offset from the nominal grasp in the TCP frame, e.g. x=1.5,thz=10 (mm, deg)");
+  sub->add_option("--record", *record, "Write the trajectory (poses every 10 steps, contacts) as JSON to this file");
+  sub->add_flag("--json", *json, "Print one JSON object on stdout");
+  return {sub, [=] {
+            Session session(*opt);
+            const Pose X_OT = session.model->scenario.X_OT_nominal * parse_offset(*offset);
+            nlohmann::json frames = nlohmann::json::array();
+            FrameSink sink;
+            if (!record->empty())
+              sink = [&](const TrajectoryFrame& f) {
+                nlohmann::json poses = nlohmann::json::array();
+                for (const Pose& X : f.X_WB) poses.push_back(pose_json(X));
+                nlohmann::json cs = nlohmann::json::array();
+                for (const Contact& c : f.contacts)
+                  cs.push_back({{"a", c.body_a}, {"b", c.body_b}, {"p_mm", mm3(c.p_W)}, {"n", {c.n_W.x(), c.n_W.y(), c.n_W.z()}},
+                                {"depth_mm", c.depth_m * kMToMm}, {"f_a_n", {c.f_a_W.x(), c.f_a_W.y(), c.f_a_W.z()}}});
+                frames.push_back({{"t_s", f.t_s}, {"phase", f.phase}, {"X_WB", poses}, {"contacts", cs}});
+              };
+            const GraspRecord rec = session.simulator->run(X_OT, sink);
+            if (!record->empty()) {
+              nlohmann::json traj{{"bodies", {"fixture", "object", "gripper-base", "finger-left", "finger-right"}},
+                                  {"frames", frames}};
+              write_file_atomic(*record, traj.dump());
+            }
+            const nlohmann::json out = record_json(rec, session);
+            if (*json) std::cout << out.dump(2) << '\n';
+            else print_record(rec);
+            return kExitOk;
+          }};
+}
+
+}  // namespace ff::cli

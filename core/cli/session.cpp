@@ -1,0 +1,93 @@
+#include "session.hpp"
+
+#include <sstream>
+
+#include "fingerforge/error.hpp"
+#include "fingerforge/units.hpp"
+
+namespace ff::cli {
+
+using namespace units;
+
+void add_session_options(CLI::App& sub, SessionOptions& o) {
+  sub.add_option("SCENARIO", o.scenario, "Scenario YAML file")->required();
+  sub.add_option("--engine", o.engine, "Physics engine plugin (default: the scenario's engine.name)");
+  sub.add_option("--engine-set", o.engine_set, "Engine setting key=value (repeatable), over the scenario's");
+  sub.add_option("--threads", o.threads, "Threads for grasp batches (default: all cores)")->check(CLI::NonNegativeNumber);
+  sub.add_option("--seed", o.seed, "Random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
+}
+
+Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)) {
+  engine_name = o.engine.empty() ? scenario.engine.name : o.engine;
+  engine_settings = o.engine.empty() || o.engine == scenario.engine.name ? scenario.engine.settings
+                                                                        : std::map<std::string, std::string>{};
+  for (const std::string& kv : o.engine_set) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--engine-set '" + kv + "': key=value expected");
+    engine_settings[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
+  threads = o.threads;
+  seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
+  model = std::make_shared<const GraspModel>(compile_model(scenario, base_fingers(scenario)));
+  simulator = std::make_unique<GraspSimulator>(*engine, model, engine_settings);
+}
+
+Pose parse_offset(const std::string& text) {
+  Vec3 p = Vec3::Zero(), w = Vec3::Zero();
+  std::stringstream ss(text);
+  std::string term;
+  while (std::getline(ss, term, ',')) {
+    if (term.empty()) continue;
+    const auto eq = term.find('=');
+    const std::string key = term.substr(0, eq);
+    double v = 0;
+    std::size_t used = 0;
+    try {
+      v = std::stod(term.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (eq == std::string::npos || used == 0 || used != term.size() - eq - 1)
+      throw InputError("--offset '" + term + "': axis=value expected, axis one of x y z (mm) thx thy thz (deg)");
+    if (key == "x") p.x() = v * kMmToM;
+    else if (key == "y") p.y() = v * kMmToM;
+    else if (key == "z") p.z() = v * kMmToM;
+    else if (key == "thx") w.x() = v * kDegToRad;
+    else if (key == "thy") w.y() = v * kDegToRad;
+    else if (key == "thz") w.z() = v * kDegToRad;
+    else throw InputError("--offset '" + term + "': unknown axis '" + key + "'; x y z (mm) thx thy thz (deg) expected");
+  }
+  return offset_pose(p, w);
+}
+
+nlohmann::json record_json(const GraspRecord& r, const Session& s) {
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const Contact& c : r.contacts_at_hold)
+    contacts.push_back({{"body_a", c.body_a}, {"body_b", c.body_b}, {"p_W_mm", mm3(c.p_W)},
+                        {"n_W", {c.n_W.x(), c.n_W.y(), c.n_W.z()}}, {"depth_mm", c.depth_m * kMToMm},
+                        {"f_a_W_n", {c.f_a_W.x(), c.f_a_W.y(), c.f_a_W.z()}}});
+  return {{"outcome", to_string(r.outcome)},
+          {"reason", r.reason},
+          {"pose_error_mm", r.error_mm},
+          {"pose_error_deg", r.error_deg},
+          {"X_TO_final", pose_json(r.X_TO_final)},
+          {"X_OT_grasp", pose_json(r.X_OT_grasp)},
+          {"contacts_at_hold", contacts},
+          {"steps", r.steps},
+          {"sim_time_s", r.sim_time_s},
+          {"wall_ms", r.wall_ms},
+          {"engine", s.engine_name},
+          {"narrow_phase", s.engine->narrow_phase()}};
+}
+
+void print_record(const GraspRecord& r) {
+  std::printf("outcome: %s%s%s\n", to_string(r.outcome), r.reason.empty() ? "" : ": ",
+              r.reason.empty() ? "" : r.reason.substr(r.reason.find(':') == std::string::npos ? 0 : 0).c_str());
+  std::printf("  pose error %.3f mm, %.3f deg; %zu finger-object contacts at hold\n", r.error_mm, r.error_deg,
+              r.contacts_at_hold.size());
+  std::printf("  %ld steps, %.3f s simulated, %.1f ms wall\n", r.steps, r.sim_time_s, r.wall_ms);
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,115 @@
+// The physics-engine interface (C++17; engine plugins implement it). An engine builds a World
+// from an engine-neutral description and steps it; it reports poses, joint positions and
+// contacts. It never decides whether a grasp succeeded: core's GraspProtocol does that.
+//
+// Units SI. Frames: W world (z up), B a body's frame. Gravity along −z_W.
+#pragma once
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fingerforge/pose.hpp"
+
+namespace ff {
+
+/// A convex collision part: an oriented box in its body's frame. Core decomposes every solid
+/// into such parts (see collision.hpp), so each engine receives the same contact geometry.
+struct BoxPart {
+  Pose X_BP = Pose::Identity();
+  Vec3 half_extents_m = Vec3::Zero();
+};
+
+struct CollisionGeometry {
+  std::vector<BoxPart> boxes;
+  double cell_m = 0;  ///< resolution of the decomposition (0: exact)
+};
+
+enum class BodyRole { Fixture, Object, GripperBase, FingerLeft, FingerRight };
+const char* to_string(BodyRole r);
+
+struct BodyDesc {
+  std::string name;
+  BodyRole role = BodyRole::Object;
+  bool dynamic = true;  ///< false: static (fixture) or kinematic (gripper base)
+  double mass_kg = 0;
+  Vec3 p_BBcm = Vec3::Zero();  ///< centre of mass in the body frame
+  Mat3 I_Bcm = Mat3::Identity();  ///< inertia about the centre of mass, body axes
+  Pose X_WB = Pose::Identity();  ///< initial pose
+  std::shared_ptr<const CollisionGeometry> geometry;
+};
+
+/// Coulomb friction per pair of roles; restitution for all.
+struct ContactMaterial {
+  double mu_finger_object = 0.4;
+  double mu_object_fixture = 0.4;
+  double mu_other = 0.4;
+  double restitution = 0.0;
+  double mu(BodyRole a, BodyRole b) const;
+};
+
+struct WorldDesc {
+  std::vector<BodyDesc> bodies;  ///< index = body id in every report
+  double time_step_s = 0.001;
+  Vec3 gravity_W = Vec3(0, 0, -9.81);
+  ContactMaterial material;
+  bool ground_plane = false;  ///< a static plane z = ground_z_m
+  double ground_z_m = 0;
+  /// The gripper: a kinematic base and two fingers on prismatic joints along closing_axis_B
+  /// (the left finger closes along +axis, the right along −axis), joint q ∈ [0, travel_m]
+  /// measured from open, coupled so that q_left = q_right (one closing degree of freedom).
+  int base = -1, finger_left = -1, finger_right = -1;
+  Vec3 closing_axis_B = Vec3::UnitX();
+  double travel_m = 0.01;
+  /// String-keyed engine settings from the scenario (engine.settings) and --engine-set.
+  std::map<std::string, std::string> settings;
+};
+
+struct BodyState {
+  Pose X_WB = Pose::Identity();
+  Vec3 v_WB = Vec3::Zero();  ///< linear velocity of the body origin
+  Vec3 w_WB = Vec3::Zero();  ///< angular velocity
+};
+
+struct Contact {
+  int body_a = -1, body_b = -1;  ///< body ids; -1 is the ground plane
+  Vec3 p_W = Vec3::Zero();       ///< contact point
+  Vec3 n_W = Vec3::UnitZ();      ///< unit normal, pointing from b into a
+  double depth_m = 0;            ///< penetration
+  Vec3 f_a_W = Vec3::Zero();     ///< force on a from b (last step)
+};
+
+class World {
+ public:
+  virtual ~World() = default;
+  /// The base's velocity (twist at its origin) from now on; the base is kinematic.
+  virtual void set_base_velocity(const Vec3& v_W, const Vec3& w_W) = 0;
+  /// Drives the coupled fingers: target closing speed per finger (≥ 0 closes, < 0 opens),
+  /// capped by force_limit_N per finger (a velocity-controlled motor).
+  virtual void set_finger_motor(double speed_m_s, double force_limit_N) = 0;
+  /// Puts the fingers at joint position q (metres from open), at rest; only before stepping.
+  virtual void set_finger_position(double q_m) = 0;
+  /// Teleports a body (for settled object poses); zero velocity.
+  virtual void set_body_pose(int body, const Pose& X_WB) = 0;
+  virtual void step() = 0;
+  virtual BodyState body_state(int body) const = 0;
+  /// Joint position of the left (0) or right (1) finger, metres from open.
+  virtual double finger_position(int side) const = 0;
+  /// Contacts found in the last step (or by the last query_contacts), with forces.
+  virtual const std::vector<Contact>& contacts() const = 0;
+  /// Runs collision detection only, without stepping (for initial-collision checks).
+  virtual void query_contacts() = 0;
+};
+
+class Engine {
+ public:
+  virtual ~Engine() = default;
+  /// Settings this engine understands, with their defaults, for validation and docs.
+  virtual std::map<std::string, std::string> default_settings() const = 0;
+  /// Which narrow phase produced the contacts, for reports.
+  virtual std::string narrow_phase() const = 0;
+  /// Builds a world; throws std::invalid_argument for an unknown or malformed setting.
+  virtual std::unique_ptr<World> build(const WorldDesc& desc) const = 0;
+};
+
+}  // namespace ff

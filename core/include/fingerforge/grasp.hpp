@@ -1,0 +1,108 @@
+// Grasp simulation in core, identical for every engine: the compiled model of a scenario with
+// a finger pair, the grasp protocol (settle → place → approach → close → rest → lift → hold →
+// classify) and the record each grasp yields.
+#pragma once
+#include <functional>
+#include <map>
+#include <mutex>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fingerforge/engine_api.hpp"
+#include "fingerforge/fingers.hpp"
+#include "fingerforge/mesh.hpp"
+#include "fingerforge/scenario.hpp"
+
+namespace ff {
+
+enum class Outcome { Success, Misaligned, Failure };
+const char* to_string(Outcome o);
+
+/// Failure sub-reasons (GraspRecord::reason starts with one of these).
+namespace reason {
+inline constexpr const char* kCollisionInitially = "collision-initially";
+inline constexpr const char* kCollision = "collision";
+inline constexpr const char* kMissed = "missed";
+inline constexpr const char* kDropped = "dropped";
+inline constexpr const char* kSimulation = "simulation";
+}  // namespace reason
+
+struct GraspRecord {
+  Outcome outcome = Outcome::Failure;
+  std::string reason;                ///< sub-reason for failures (and detail after ": ")
+  Pose X_OT_grasp = Pose::Identity();  ///< the grasp that was simulated
+  Pose X_TO_final = Pose::Identity();  ///< object in the TCP frame after the hold
+  double error_mm = 0, error_deg = 0;  ///< against the expected pose (held grasps)
+  std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the last step
+  double sim_time_s = 0, wall_ms = 0;
+  long steps = 0;
+  bool held() const { return outcome != Outcome::Failure; }
+  std::string reason_class() const { return reason.substr(0, reason.find(':')); }
+};
+
+/// One frame of a recorded trajectory (for --record).
+struct TrajectoryFrame {
+  double t_s = 0;
+  std::string phase;
+  std::vector<Pose> X_WB;  ///< every body, by id
+  std::vector<Contact> contacts;
+};
+using FrameSink = std::function<void(const TrajectoryFrame&)>;
+
+/// The scenario compiled once with a finger pair: meshes, mass properties, collision parts.
+struct GraspModel {
+  Scenario scenario;
+  TriMesh object;
+  MassProperties object_mass;
+  std::shared_ptr<const CollisionGeometry> object_geometry, fixture_geometry;
+  FingerPair fingers;
+  std::shared_ptr<const CollisionGeometry> left_geometry, right_geometry, base_geometry;
+  double finger_reach_m = 0;  ///< longest finger: mount plane to tips
+  /// TCP to the left/right finger frames when open, and to the base frame.
+  Pose X_TFl_open, X_TFr_open, X_TG;
+};
+
+GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh = nullptr);
+
+/// Runs grasps of one model on one engine. Thread-safe: run() may be called concurrently.
+class GraspSimulator {
+ public:
+  GraspSimulator(const Engine& engine, std::shared_ptr<const GraspModel> model, std::map<std::string, std::string> settings);
+
+  /// Object pose after settling on the fixture (computed on first use, then cached).
+  Pose settled_object_pose() const;
+  /// Object in the TCP frame after the nominal grasp: the pose Eq. 2 compares against.
+  /// Computed on first use; std::nullopt when the nominal grasp itself fails.
+  std::optional<Pose> expected_pose() const;
+  const GraspRecord& nominal_record() const;
+
+  /// Simulates one grasp (TCP pose in the object frame). Never throws for physics trouble:
+  /// an engine exception or an exploding world is a `failure: simulation` record.
+  GraspRecord run(const Pose& X_OT, const FrameSink& sink = {}) const;
+  /// Simulates many grasps on `threads` threads (0: all cores); records in input order and
+  /// identical for any thread count.
+  std::vector<GraspRecord> run_batch(const std::vector<Pose>& grasps, int threads,
+                                     const std::function<void(std::size_t done)>& progress = {}) const;
+
+  const GraspModel& model() const { return *model_; }
+
+ private:
+  GraspRecord simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const;
+  WorldDesc world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
+
+  const Engine& engine_;
+  std::shared_ptr<const GraspModel> model_;
+  std::map<std::string, std::string> settings_;
+  mutable std::once_flag settle_once_, nominal_once_;
+  mutable Pose X_WO_settled_ = Pose::Identity();
+  mutable GraspRecord nominal_;
+  mutable std::optional<Pose> expected_;
+};
+
+/// A grasp offset in the TCP frame: translation (m) and rotation vector (rad), composed on
+/// the nominal grasp as X_OT · X_offset.
+Pose offset_pose(const Vec3& p_m, const Vec3& rotvec_rad);
+
+}  // namespace ff

@@ -1,0 +1,21 @@
+#include "fingerforge/fingers.hpp"
+
+namespace ff {
+
+TriMesh finger_shape_mesh(const FingerShape& f) {
+  if (f.kind == FingerShape::Kind::Block) {
+    const Vec3 h(f.thickness_m / 2, f.width_m / 2, f.length_m / 2);
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(-h.x(), 0, -h.z());
+    return make_box_mesh(h, X);
+  }
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(-f.thickness_m / 2, 0, -f.length_m / 2);
+  return make_cylinder_mesh(f.thickness_m / 2, f.length_m, 64, X);
+}
+
+FingerPair base_fingers(const Scenario& s) {
+  return {finger_shape_mesh(s.fingers.left), finger_shape_mesh(s.fingers.right), "base shapes"};
+}
+
+}  // namespace ff

@@ -1,0 +1,421 @@
+// The grasp protocol. Why each phase is shaped as it is:
+// - the base moves with C1 velocity ramps (a velocity step breaks implicit integrators);
+// - the fingers are one coupled DOF driven by a velocity-capped motor whose force limit is the
+//   grip force (a bare force slams a light finger into the object);
+// - every phase ends as soon as its condition is met (rest, distance reached), so time is
+//   spent only where the physics needs it.
+#include "fingerforge/grasp.hpp"
+
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "fingerforge/collision.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/units.hpp"
+
+namespace ff {
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::Success: return "success";
+    case Outcome::Misaligned: return "misaligned";
+    case Outcome::Failure: return "failure";
+  }
+  return "?";
+}
+
+const char* to_string(BodyRole r) {
+  switch (r) {
+    case BodyRole::Fixture: return "fixture";
+    case BodyRole::Object: return "object";
+    case BodyRole::GripperBase: return "gripper-base";
+    case BodyRole::FingerLeft: return "finger-left";
+    case BodyRole::FingerRight: return "finger-right";
+  }
+  return "?";
+}
+
+double ContactMaterial::mu(BodyRole a, BodyRole b) const {
+  auto is_finger = [](BodyRole r) { return r == BodyRole::FingerLeft || r == BodyRole::FingerRight; };
+  if ((is_finger(a) && b == BodyRole::Object) || (is_finger(b) && a == BodyRole::Object)) return mu_finger_object;
+  if ((a == BodyRole::Object && b == BodyRole::Fixture) || (b == BodyRole::Object && a == BodyRole::Fixture))
+    return mu_object_fixture;
+  return mu_other;
+}
+
+Pose offset_pose(const Vec3& p, const Vec3& w) {
+  Pose X = Pose::Identity();
+  X.linear() = rotation_from_rotvec(w);
+  X.translation() = p;
+  return X;
+}
+
+namespace {
+
+// Body ids in every world the protocol builds.
+constexpr int kFixture = 0, kObject = 1, kBase = 2, kLeft = 3, kRight = 4;
+
+BodyDesc static_body(const std::string& name, BodyRole role, const Pose& X, std::shared_ptr<const CollisionGeometry> g) {
+  BodyDesc b;
+  b.name = name;
+  b.role = role;
+  b.dynamic = false;
+  b.X_WB = X;
+  b.geometry = std::move(g);
+  return b;
+}
+
+// Solid-box inertia of a finger mesh's bounding box: fingers are driven by a motor along one
+// axis, so their inertia only has to be plausible, not exact.
+BodyDesc finger_body(const std::string& name, BodyRole role, const TriMesh& mesh, double mass,
+                     std::shared_ptr<const CollisionGeometry> g, const Pose& X) {
+  BodyDesc b;
+  b.name = name;
+  b.role = role;
+  b.mass_kg = mass;
+  const MassProperties mp = mass_properties(mesh, mass);
+  b.p_BBcm = mp.p_com;
+  b.I_Bcm = mp.I_com;
+  b.X_WB = X;
+  b.geometry = std::move(g);
+  return b;
+}
+
+// Distance along a C1 move: cosine velocity ramps of duration tr at both ends.
+struct SmoothMove {
+  double distance, vmax, tr, T;
+  SmoothMove(double d, double v, double ramp) : distance(d), vmax(v), tr(ramp) {
+    if (distance < vmax * tr) vmax = distance / tr;  // too short to reach full speed
+    T = distance / vmax + tr;
+  }
+  double s_ramp(double t) const { return vmax / 2 * (t - tr / std::numbers::pi * std::sin(std::numbers::pi * t / tr)); }
+  double at(double t) const {
+    if (t <= 0) return 0;
+    if (t >= T) return distance;
+    if (t < tr) return s_ramp(t);
+    if (t > T - tr) return distance - s_ramp(T - t);
+    return vmax * tr / 2 + vmax * (t - tr);
+  }
+};
+
+bool finite(const BodyState& s) {
+  return s.X_WB.matrix().allFinite() && s.v_WB.allFinite() && s.w_WB.allFinite();
+}
+
+struct Failure {
+  std::string reason;
+};
+
+}  // namespace
+
+GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh) {
+  GraspModel m;
+  m.scenario = s;
+  m.object = object_mesh ? *object_mesh : load_solid(s.object.mesh, "object");
+  m.object_mass = mass_properties(m.object, s.object.mass_kg);
+  m.object_geometry = cached_decomposition(m.object, s.object.collision_cell_m);
+  if (s.fixture.mesh) m.fixture_geometry = cached_decomposition(load_solid(*s.fixture.mesh, "fixture"), s.fixture.collision_cell_m);
+  require_solid(fingers.left, "left finger");
+  require_solid(fingers.right, "right finger");
+  // Fingers are decomposed on the IFM cell size: fine enough for cut-outs, exact for blocks.
+  const double cell = s.fingers.ifm.cell_m;
+  m.left_geometry = cached_decomposition(fingers.left, cell);
+  m.right_geometry = cached_decomposition(fingers.right, cell);
+  m.fingers = std::move(fingers);
+  const double reach = std::max(-bounding_box(m.fingers.left).min.z(), -bounding_box(m.fingers.right).min.z());
+  m.finger_reach_m = reach;
+  const double gap_open = s.gripper.closed_gap_m + s.gripper.stroke_m;
+  const double tip = s.fingers.tcp_depth_m;
+  m.X_TFl_open = Pose::Identity();
+  m.X_TFl_open.translation() = Vec3(-gap_open / 2, 0, tip);
+  m.X_TFr_open = Pose::Identity();
+  m.X_TFr_open.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()).toRotationMatrix();
+  m.X_TFr_open.translation() = Vec3(gap_open / 2, 0, tip);
+  m.X_TG = Pose::Identity();
+  m.X_TG.translation() = Vec3(0, 0, tip - reach);
+  // The gripper body: a box behind the mount plane, wide enough to carry both open fingers.
+  auto base = std::make_shared<CollisionGeometry>();
+  BoxPart part;
+  const double bx = std::max(s.gripper.base_size_m[0], gap_open + 2 * std::max(s.fingers.left.thickness_m, s.fingers.right.thickness_m));
+  part.half_extents_m = Vec3(bx / 2, s.gripper.base_size_m[1] / 2, s.gripper.base_size_m[2] / 2);
+  part.X_BP.translation() = Vec3(0, 0, -s.gripper.base_size_m[2] / 2 - 0.001);  // 1 mm behind the mount plane
+  base->boxes.push_back(part);
+  m.base_geometry = base;
+  return m;
+}
+
+GraspSimulator::GraspSimulator(const Engine& engine, std::shared_ptr<const GraspModel> model,
+                               std::map<std::string, std::string> settings)
+    : engine_(engine), model_(std::move(model)), settings_(std::move(settings)) {}
+
+WorldDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const {
+  const GraspModel& m = *model_;
+  const Scenario& s = m.scenario;
+  WorldDesc d;
+  d.time_step_s = s.protocol.time_step_s;
+  d.gravity_W = Vec3(0, 0, -units::kGravity_m_s2);
+  d.material = {s.material.mu_finger_object, s.material.mu_object_fixture, s.material.mu_other, s.material.restitution};
+  d.settings = settings_;
+  auto empty = std::make_shared<const CollisionGeometry>();
+  d.bodies.push_back(static_body("fixture", BodyRole::Fixture, s.fixture.X_WF, m.fixture_geometry ? m.fixture_geometry : empty));
+  if (!m.fixture_geometry) {
+    d.ground_plane = true;
+    d.ground_z_m = 0;
+  }
+  BodyDesc obj;
+  obj.name = "object";
+  obj.role = BodyRole::Object;
+  obj.mass_kg = s.object.mass_kg;
+  obj.p_BBcm = m.object_mass.p_com;
+  obj.I_Bcm = m.object_mass.I_com;
+  obj.X_WB = X_WO;
+  obj.geometry = m.object_geometry;
+  d.bodies.push_back(obj);
+  if (X_WT) {
+    BodyDesc base = static_body("gripper-base", BodyRole::GripperBase, *X_WT * m.X_TG, m.base_geometry);
+    d.bodies.push_back(base);
+    d.bodies.push_back(finger_body("finger-left", BodyRole::FingerLeft, m.fingers.left, s.gripper.finger_mass_kg,
+                                   m.left_geometry, *X_WT * m.X_TFl_open));
+    d.bodies.push_back(finger_body("finger-right", BodyRole::FingerRight, m.fingers.right, s.gripper.finger_mass_kg,
+                                   m.right_geometry, *X_WT * m.X_TFr_open));
+    d.base = kBase;
+    d.finger_left = kLeft;
+    d.finger_right = kRight;
+    d.closing_axis_B = Vec3::UnitX();
+    d.travel_m = s.gripper.stroke_m / 2;
+  }
+  return d;
+}
+
+Pose GraspSimulator::settled_object_pose() const {
+  std::call_once(settle_once_, [this] {
+    const Scenario& s = model_->scenario;
+    std::unique_ptr<World> w;
+    try {
+      w = engine_.build(world_desc(s.object.X_WO, std::nullopt));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(s.file.string() + ": engine." + std::string(e.what()));
+    }
+    const long n = std::lround(s.protocol.settle_s / s.protocol.time_step_s);
+    for (long i = 0; i < n; ++i) w->step();
+    const BodyState st = w->body_state(kObject);
+    if (!finite(st)) throw RuntimeError(s.file.string() + ": the object's pose became NaN while settling on its fixture");
+    const double moved = (st.X_WB.translation() - s.object.X_WO.translation()).norm();
+    if (moved > 0.005) {
+      std::ostringstream os;
+      os << s.file.string() << ": object.pose: the object moved " << moved * 1e3
+         << " mm while settling; it does not rest on its fixture at that pose (expected < 5 mm)";
+      throw InputError(os.str());
+    }
+    X_WO_settled_ = st.X_WB;
+  });
+  return X_WO_settled_;
+}
+
+const GraspRecord& GraspSimulator::nominal_record() const {
+  std::call_once(nominal_once_, [this] {
+    nominal_ = simulate(model_->scenario.X_OT_nominal, std::nullopt, {});
+    if (nominal_.held()) {
+      expected_ = nominal_.X_TO_final;
+      nominal_.outcome = Outcome::Success;  // by definition: it is the reference
+      nominal_.error_mm = nominal_.error_deg = 0;
+    }
+  });
+  return nominal_;
+}
+
+std::optional<Pose> GraspSimulator::expected_pose() const {
+  nominal_record();
+  return expected_;
+}
+
+GraspRecord GraspSimulator::run(const Pose& X_OT, const FrameSink& sink) const {
+  const std::optional<Pose> expected = expected_pose();
+  return simulate(X_OT, expected, sink);
+}
+
+std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& grasps, int threads,
+                                                   const std::function<void(std::size_t)>& progress) const {
+  expected_pose();  // once, before the workers start
+  std::vector<GraspRecord> out(grasps.size());
+  std::atomic<std::size_t> done{0};
+  const int n = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+  tbb::parallel_for(std::size_t{0}, grasps.size(), [&](std::size_t i) {
+    out[i] = simulate(grasps[i], expected_, {});
+    const std::size_t d = ++done;
+    if (progress) progress(d);
+  });
+  return out;
+}
+
+GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const GraspModel& m = *model_;
+  const Scenario& s = m.scenario;
+  const ProtocolSpec& P = s.protocol;
+  const double dt = P.time_step_s;
+  GraspRecord rec;
+  rec.X_OT_grasp = X_OT;
+  const Pose X_WO0 = settled_object_pose();
+  const Pose X_WT_grasp = X_WO0 * X_OT;
+  const Vec3 approach_W = X_WT_grasp.linear().col(2);
+  Pose X_WT_start = X_WT_grasp;
+  X_WT_start.translation() -= approach_W * P.approach_distance_m;
+  double t = 0;
+  std::string phase = "place";
+  std::unique_ptr<World> w;
+
+  auto finish = [&](Outcome o, std::string why) {
+    rec.outcome = o;
+    rec.reason = std::move(why);
+    rec.sim_time_s = t;
+    rec.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
+    return rec;
+  };
+  auto gripper = [](int b) { return b == kBase || b == kLeft || b == kRight; };
+  auto finger = [](int b) { return b == kLeft || b == kRight; };
+  auto env = [](int b) { return b == kFixture || b == -1; };
+  auto pair_is = [](const Contact& c, auto pa, auto pb) { return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a)); };
+  auto is_object = [](int b) { return b == kObject; };
+
+  // One step plus every check that turns trouble into a recorded failure.
+  auto step = [&]() {
+    w->step();
+    t += dt;
+    ++rec.steps;
+    for (int b : {kObject, kLeft, kRight}) {
+      const BodyState st = w->body_state(b);
+      if (!finite(st)) throw Failure{std::string(reason::kSimulation) + ": NaN in the state of body " + std::to_string(b) + " (" + phase + ")"};
+      if (st.v_WB.norm() > P.max_speed_m_s) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": energy blow-up, body " << b << " at " << st.v_WB.norm() << " m/s (" << phase << ")";
+        throw Failure{os.str()};
+      }
+    }
+    for (const Contact& c : w->contacts()) {
+      if (c.depth_m > P.max_penetration_m) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": penetration " << c.depth_m * 1e3 << " mm between bodies " << c.body_a << " and "
+           << c.body_b << " (" << phase << ")";
+        throw Failure{os.str()};
+      }
+      if (pair_is(c, gripper, env)) throw Failure{std::string(reason::kCollision) + ": gripper touched the fixture (" + phase + ")"};
+    }
+    if (sink && rec.steps % 10 == 0) {
+      TrajectoryFrame f;
+      f.t_s = t;
+      f.phase = phase;
+      for (int b = 0; b <= kRight; ++b) f.X_WB.push_back(w->body_state(b).X_WB);
+      f.contacts = w->contacts();
+      sink(f);
+    }
+  };
+  // Moves the base along a world direction with a C1 profile, stepping until it arrives.
+  auto move_base = [&](const Vec3& dir_W, double distance, double speed) {
+    const SmoothMove mv(distance, speed, 0.05);
+    const long n = static_cast<long>(std::ceil(mv.T / dt));
+    for (long i = 0; i < n; ++i) {
+      const double v = (mv.at((i + 1) * dt) - mv.at(i * dt)) / dt;
+      w->set_base_velocity(dir_W * v, Vec3::Zero());
+      step();
+    }
+    w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
+  };
+
+  try {
+    try {
+      w = engine_.build(world_desc(X_WO0, X_WT_start));
+    } catch (const std::invalid_argument& e) {
+      throw InputError(s.file.string() + ": engine." + std::string(e.what()));
+    }
+    // 1. Placed, fingers open: anything of the gripper inside the object or fixture?
+    w->set_finger_position(0);
+    w->query_contacts();
+    for (const Contact& c : w->contacts())
+      if ((pair_is(c, gripper, is_object) || pair_is(c, gripper, env)) && c.depth_m > 1e-4)
+        return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the " +
+                                            (pair_is(c, gripper, is_object) ? "object" : "fixture"));
+    const double F = s.gripper.force_N;
+    // 2. Approach along z_T, fingers held open.
+    phase = "approach";
+    w->set_finger_motor(-P.close_speed_m_s, F);
+    move_base(approach_W, P.approach_distance_m, P.approach_speed_m_s);
+    // 3. Close and wait for rest.
+    phase = "close";
+    w->set_finger_motor(P.close_speed_m_s, F);
+    const double travel = s.gripper.stroke_m / 2;
+    double q_prev[2] = {w->finger_position(0), w->finger_position(1)};
+    const double t_close0 = t;
+    int rest_steps = 0;
+    while (true) {
+      step();
+      const double q[2] = {w->finger_position(0), w->finger_position(1)};
+      const double qd = std::max(std::abs(q[0] - q_prev[0]), std::abs(q[1] - q_prev[1])) / dt;
+      q_prev[0] = q[0];
+      q_prev[1] = q[1];
+      const BodyState ob = w->body_state(kObject);
+      const bool still = qd < P.rest_speed_m_s && ob.v_WB.norm() < P.rest_speed_m_s && ob.w_WB.norm() < 0.05;
+      rest_steps = still ? rest_steps + 1 : 0;
+      if (rest_steps >= 20 && t - t_close0 > 0.02) break;  // 20 ms still
+      if (t - t_close0 > P.rest_timeout_s) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": time-out, no rest within " << P.rest_timeout_s << " s of closing";
+        throw Failure{os.str()};
+      }
+    }
+    bool touch[2] = {false, false};
+    for (const Contact& c : w->contacts()) {
+      if (!pair_is(c, finger, is_object)) continue;
+      const int f = finger(c.body_a) ? c.body_a : c.body_b;
+      touch[f == kLeft ? 0 : 1] = true;
+    }
+    if (!touch[0] && !touch[1]) {
+      const bool closed = w->finger_position(0) > travel - 1e-4;
+      return finish(Outcome::Failure, std::string(reason::kMissed) + (closed ? ": fingers closed on nothing" : ": no finger touches the object"));
+    }
+    const Pose X_WO_closed = w->body_state(kObject).X_WB;
+    // 4. Lift straight up, 5. hold.
+    phase = "lift";
+    move_base(Vec3::UnitZ(), P.lift_distance_m, P.lift_speed_m_s);
+    phase = "hold";
+    const long hold_steps = std::lround(P.hold_s / dt);
+    for (long i = 0; i < hold_steps; ++i) step();
+    // 6. Classify.
+    const Pose X_WO = w->body_state(kObject).X_WB;
+    const Pose X_WT = w->body_state(kBase).X_WB * m.X_TG.inverse();
+    rec.X_TO_final = X_WT.inverse() * X_WO;
+    const double rise = X_WO.translation().z() - X_WO_closed.translation().z();
+    bool on_fixture = false;
+    for (const Contact& c : w->contacts()) {
+      if (pair_is(c, is_object, env)) on_fixture = true;
+      if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
+    }
+    if (rise < P.lift_distance_m - P.drop_distance_m || on_fixture || rec.contacts_at_hold.empty()) {
+      std::ostringstream os;
+      os << reason::kDropped << ": object rose " << rise * 1e3 << " of " << P.lift_distance_m * 1e3 << " mm";
+      return finish(Outcome::Failure, os.str());
+    }
+    if (!expected) return finish(Outcome::Success, "");
+    const PoseDistance dist = pose_distance(*expected, rec.X_TO_final);
+    rec.error_mm = dist.linear_m * units::kMToMm;
+    rec.error_deg = dist.angular_rad * units::kRadToDeg;
+    const AlignmentSpec& A = s.alignment;
+    const bool aligned = std::max(rec.error_deg * A.w_ang, rec.error_mm * A.w_lin) < A.epsilon;
+    return finish(aligned ? Outcome::Success : Outcome::Misaligned, "");
+  } catch (const Failure& f) {
+    return finish(Outcome::Failure, f.reason);
+  } catch (const InputError&) {
+    throw;  // a bad setting is the user's error, not the grasp's
+  } catch (const std::exception& e) {
+    return finish(Outcome::Failure, std::string(reason::kSimulation) + ": engine error: " + e.what());
+  }
+}
+
+}  // namespace ff
