@@ -13,6 +13,7 @@ add_library(fingerforge SHARED
   src/collision.cpp
   src/fingers.cpp
   src/grasp.cpp
+  src/grasp_sets.cpp
 )
 target_include_directories(fingerforge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

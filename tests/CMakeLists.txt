@@ -1,1 +1,37 @@
+# Tests: GoogleTest under CTest, labelled unit / physics / integration / slow.
+find_package(GTest REQUIRED CONFIG)
+include(GoogleTest)
 
+set(FF_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/test-plugins)
+file(MAKE_DIRECTORY ${FF_TEST_PLUGIN_DIR})
+
+# Deliberately broken plugins for the registry's refusal tests; kept out of the plugin folder.
+function(ff_test_plugin name)
+  add_library(${name} MODULE ${ARGN})
+  target_link_libraries(${name} PRIVATE fingerforge)
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${FF_TEST_PLUGIN_DIR})
+endfunction()
+ff_test_plugin(test-plugin-good plugins/good.cpp)
+ff_test_plugin(test-plugin-bad-version plugins/bad_version.cpp)
+ff_test_plugin(test-plugin-bad-size plugins/bad_size.cpp)
+ff_test_plugin(test-plugin-no-entry plugins/no_entry.cpp)
+ff_test_plugin(test-plugin-duplicate plugins/good.cpp)
+
+set(FF_TEST_DEFS
+  FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}" FF_TEST_PLUGIN_DIR="${FF_TEST_PLUGIN_DIR}")
+
+function(ff_test name label)
+  add_executable(${name} ${ARGN} support/test_support.cpp)
+  target_link_libraries(${name} PRIVATE fingerforge GTest::gtest_main TBB::tbb nlohmann_json::nlohmann_json)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE ${FF_TEST_DEFS})
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+ff_test(unit_tests unit
+  unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/collision_test.cpp)
+ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp)
+add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-no-entry test-plugin-duplicate)
+add_dependencies(physics_tests ff-engine-ode)
+ff_test(integration_tests integration integration/cli_test.cpp)
+add_dependencies(integration_tests fingerforge-cli ff-engine-ode)

@@ -1,5 +1,6 @@
 #include "fingerforge/collision.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -7,6 +8,90 @@
 #include "fingerforge/depth_image.hpp"
 
 namespace ff {
+namespace {
+
+// Nearest-triangle queries on a uniform grid: each grid cell lists the triangles whose
+// bounding box, grown by the query radius, overlaps it.
+class GridNormals final : public SurfaceNormals {
+ public:
+  GridNormals(const TriMesh& mesh, double cell) : mesh_(mesh) {
+    box_ = bounding_box(mesh);
+    h_ = cell;
+    for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil((box_.size()[a] + 2 * h_) / h_)));
+    origin_ = box_.min - Vec3::Constant(h_);
+    cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
+    normals_.reserve(mesh.triangles.size());
+    for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+      const auto& tri = mesh.triangles[t];
+      const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
+      const Vec3 n = (b - a).cross(c - a);
+      normals_.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero());
+      const Vec3 lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(h_), hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(h_);
+      int i0[3], i1[3];
+      for (int k = 0; k < 3; ++k) {
+        i0[k] = std::clamp(static_cast<int>((lo[k] - origin_[k]) / h_), 0, n_[k] - 1);
+        i1[k] = std::clamp(static_cast<int>((hi[k] - origin_[k]) / h_), 0, n_[k] - 1);
+      }
+      for (int i = i0[0]; i <= i1[0]; ++i)
+        for (int j = i0[1]; j <= i1[1]; ++j)
+          for (int k = i0[2]; k <= i1[2]; ++k) cells_[index(i, j, k)].push_back(static_cast<int>(t));
+    }
+  }
+
+  bool normal_at(const Vec3& p, double max_dist, Vec3& n) const override {
+    int c[3];
+    for (int k = 0; k < 3; ++k) {
+      c[k] = static_cast<int>(std::floor((p[k] - origin_[k]) / h_));
+      if (c[k] < 0 || c[k] >= n_[k]) return false;
+    }
+    double best = max_dist * max_dist;
+    int found = -1;
+    for (int t : cells_[index(c[0], c[1], c[2])]) {
+      const auto& tri = mesh_.triangles[t];
+      const double d2 = (closest_on_triangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]], mesh_.vertices[tri[2]]) - p).squaredNorm();
+      if (d2 < best) {
+        best = d2;
+        found = t;
+      }
+    }
+    if (found < 0 || normals_[found].isZero()) return false;
+    n = normals_[found];
+    return true;
+  }
+
+ private:
+  std::size_t index(int i, int j, int k) const { return (static_cast<std::size_t>(i) * n_[1] + j) * n_[2] + k; }
+  // Closest point on a triangle (Ericson, Real-Time Collision Detection, 5.1.5).
+  static Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 ab = b - a, ac = c - a, ap = p - a;
+    const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+    if (d1 <= 0 && d2 <= 0) return a;
+    const Vec3 bp = p - b;
+    const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+    if (d3 >= 0 && d4 <= d3) return b;
+    const double vc = d1 * d4 - d3 * d2;
+    if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+    const Vec3 cp = p - c;
+    const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+    if (d6 >= 0 && d5 <= d6) return c;
+    const double vb = d5 * d2 - d1 * d6;
+    if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+    const double va = d3 * d6 - d5 * d4;
+    if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+    const double denom = 1 / (va + vb + vc);
+    return a + ab * (vb * denom) + ac * (vc * denom);
+  }
+
+  TriMesh mesh_;
+  Aabb box_;
+  Vec3 origin_;
+  double h_;
+  int n_[3];
+  std::vector<std::vector<int>> cells_;
+  std::vector<Vec3> normals_;
+};
+
+}  // namespace
 
 CollisionGeometry decompose_into_boxes(const TriMesh& mesh, double cell_m) {
   CollisionGeometry out;
@@ -65,7 +150,45 @@ CollisionGeometry decompose_into_boxes(const TriMesh& mesh, double cell_m) {
         part.half_extents_m = 0.5 * (hi - lo);
         out.boxes.push_back(part);
       }
+  // A single box is its own exact surface; anything else is a staircase that needs the mesh's
+  // normals for contact directions.
+  const double v_mesh = signed_volume(mesh);
+  if (std::abs(total_volume(out) - v_mesh) > 1e-6 * std::abs(v_mesh)) out.normals = std::make_shared<GridNormals>(mesh, 2 * cell_m);
   return out;
+}
+
+double box_penetration(const Pose& X_WA, const Vec3& ha, const Pose& X_WB, const Vec3& hb) {
+  const Mat3 A = X_WA.linear(), B = X_WB.linear();
+  const Vec3 d = X_WB.translation() - X_WA.translation();
+  double best = 1e300;
+  auto test = [&](Vec3 axis) {
+    const double len = axis.norm();
+    if (len < 1e-12) return;  // parallel edges: their cross product is no axis
+    axis /= len;
+    const double ra = ha.x() * std::abs(A.col(0).dot(axis)) + ha.y() * std::abs(A.col(1).dot(axis)) + ha.z() * std::abs(A.col(2).dot(axis));
+    const double rb = hb.x() * std::abs(B.col(0).dot(axis)) + hb.y() * std::abs(B.col(1).dot(axis)) + hb.z() * std::abs(B.col(2).dot(axis));
+    best = std::min(best, ra + rb - std::abs(d.dot(axis)));
+  };
+  for (int i = 0; i < 3; ++i) {
+    test(A.col(i));
+    test(B.col(i));
+    for (int j = 0; j < 3; ++j) test(A.col(i).cross(B.col(j)));
+  }
+  return best;
+}
+
+double max_penetration(const CollisionGeometry& a, const Pose& X_WA, const CollisionGeometry& b, const Pose& X_WB) {
+  double worst = -1e300;
+  for (const BoxPart& pa : a.boxes) {
+    const Pose Xa = X_WA * pa.X_BP;
+    for (const BoxPart& pb : b.boxes) {
+      const Pose Xb = X_WB * pb.X_BP;
+      // bounding-sphere rejection before the 15-axis test
+      if ((Xa.translation() - Xb.translation()).norm() > pa.half_extents_m.norm() + pb.half_extents_m.norm()) continue;
+      worst = std::max(worst, box_penetration(Xa, pa.half_extents_m, Xb, pb.half_extents_m));
+    }
+  }
+  return worst;
 }
 
 double total_volume(const CollisionGeometry& g) {

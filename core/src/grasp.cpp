@@ -307,6 +307,9 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
         throw Failure{os.str()};
       }
       if (pair_is(c, gripper, env)) throw Failure{std::string(reason::kCollision) + ": gripper touched the fixture (" + phase + ")"};
+      // the prescribed (infinitely strong) base driving a finger into the object: a crash
+      if (phase == "approach" && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
+        throw Failure{std::string(reason::kCollision) + ": gripper crashed into the object (approach)"};
     }
     if (sink && rec.steps % 10 == 0) {
       TrajectoryFrame f;
@@ -335,13 +338,19 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     } catch (const std::invalid_argument& e) {
       throw InputError(s.file.string() + ": engine." + std::string(e.what()));
     }
-    // 1. Placed, fingers open: anything of the gripper inside the object or fixture?
-    w->set_finger_position(0);
-    w->query_contacts();
-    for (const Contact& c : w->contacts())
-      if ((pair_is(c, gripper, is_object) || pair_is(c, gripper, env)) && c.depth_m > 1e-4)
-        return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the " +
-                                            (pair_is(c, gripper, is_object) ? "object" : "fixture"));
+    // 1. Placed, fingers open: anything of the gripper inside the object or fixture? Decided
+    // by core's own box test, identical for every engine.
+    {
+      const Pose X_WG = X_WT_start * m.X_TG, X_WL = X_WT_start * m.X_TFl_open, X_WR = X_WT_start * m.X_TFr_open;
+      const std::pair<const CollisionGeometry*, Pose> parts[] = {
+          {m.base_geometry.get(), X_WG}, {m.left_geometry.get(), X_WL}, {m.right_geometry.get(), X_WR}};
+      for (const auto& [g, X] : parts) {
+        if (max_penetration(*g, X, *m.object_geometry, X_WO0) > 1e-4)
+          return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the object");
+        if (m.fixture_geometry && max_penetration(*g, X, *m.fixture_geometry, s.fixture.X_WF) > 1e-4)
+          return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the fixture");
+      }
+    }
     const double F = s.gripper.force_N;
     // 2. Approach along z_T, fingers held open.
     phase = "approach";

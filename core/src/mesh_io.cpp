@@ -247,7 +247,9 @@ MeshFile parse_mesh(std::string_view bytes, const std::string& name, bool obj_hi
       const std::uint64_t expected = 84 + 50ull * n;
       std::ostringstream os;
       os << "binary STL header says " << n << " facets, which needs " << expected << " bytes, but the file has "
-         << bytes.size() << (bytes.size() < expected ? " (truncated)" : " (extra bytes)")
+         << bytes.size() << (bytes.size() < expected ? " (truncated)" : " (extra bytes)");
+      if (bytes.size() >= 84 && (bytes.size() - 84) % 50 == 0) os << ", which would hold " << (bytes.size() - 84) / 50 << " facets";
+      os
          << "; a binary or ASCII STL was expected";
       fail(name, os.str());
     } else {

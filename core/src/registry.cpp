@@ -105,9 +105,12 @@ bool Registry::load(const std::filesystem::path& file) {
   }
   const auto kind = static_cast<PluginKind>(d->kind);
   if (const PluginInfo* other = find(kind, d->name)) {
+    // the message is built before dlclose: the descriptor's strings live in the closed library
+    const std::string reason = std::string("duplicate ") + to_string(kind) + " plugin '" + d->name +
+                               "': already loaded from " + other->path.string() + "; this copy at " + file.string() +
+                               " is ignored";
     dlclose(h);
-    return refuse(std::string("duplicate ") + to_string(kind) + " plugin '" + d->name + "': already loaded from " +
-                  other->path.string() + "; this copy at " + file.string() + " is ignored");
+    return refuse(reason);
   }
   PluginInfo info;
   info.kind = kind;

@@ -37,7 +37,17 @@ std::vector<std::string> Fields::keys() const {
 YAML::Node Fields::node(const std::string& key, bool required) {
   used_.insert(key);
   YAML::Node n = node_[key];
-  if (required && (!n.IsDefined() || n.IsNull())) fail(node_, field(key), "required field is missing");
+  if (required && (!n.IsDefined() || n.IsNull())) {
+    // A key with the same stem but another suffix is almost always a wrong unit (mass_kg for
+    // mass_g): say so at that key's line rather than only "missing".
+    const std::string stem = key.substr(0, key.rfind('_'));
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != key && k.substr(0, k.rfind('_')) == stem)
+        fail(kv.first, field(k), "unknown key; expected '" + key + "' (units are part of the key name)");
+    }
+    fail(node_, field(key), "required field is missing");
+  }
   return n;
 }
 

@@ -30,12 +30,14 @@ struct Settings {
   int max_contacts = 8;            // per pair of box parts (dCollide)
   int max_contacts_per_pair = 12;  // per pair of bodies, after reduction
   double coupling_gain = 50.0;  // 1/s: finger-centring feedback on the motor targets
+  double coupling_stiffness = 2e4;  // N/m: the rack, as a spring between the two joint positions
+  double coupling_damping = 20;     // N·s/m
   double surface_layer_m = 0.0;
 
   static std::map<std::string, std::string> defaults() {
     return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
             {"contact_cfm", "1e-10"}, {"max_contacts", "8"},    {"coupling_gain", "50"},
-            {"max_contacts_per_pair", "12"},
+            {"max_contacts_per_pair", "12"}, {"coupling_stiffness_n_m", "2e4"}, {"coupling_damping_n_s_m", "20"},
             {"surface_layer_mm", "0"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
@@ -60,6 +62,8 @@ struct Settings {
       else if (k == "max_contacts") max_contacts = static_cast<int>(num(1, 64));
       else if (k == "max_contacts_per_pair") max_contacts_per_pair = static_cast<int>(num(1, 1000));
       else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
+      else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
+      else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "surface_layer_mm") surface_layer_m = num(0, 10) * 1e-3;
       else {
         std::string known;
@@ -115,6 +119,10 @@ class OdeWorld final : public World {
   OdeWorld(const WorldDesc& d) : desc_(d), set_(d.settings) {
     ensure_ode_thread();
     world_ = dWorldCreate();
+    // Each world gets its own (single-threaded) stepping implementation: ODE's default one is
+    // shared by all worlds of the process and crashes when worlds step on several threads.
+    threading_ = dThreadingAllocateSelfThreadedImplementation();
+    dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
     space_ = dHashSpaceCreate(nullptr);
     contact_group_ = dJointGroupCreate(0);
     dWorldSetGravity(world_, d.gravity_W.x(), d.gravity_W.y(), d.gravity_W.z());
@@ -134,7 +142,9 @@ class OdeWorld final : public World {
   ~OdeWorld() override {
     dJointGroupDestroy(contact_group_);
     dSpaceDestroy(space_);
+    dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);
+    dThreadingFreeImplementation(threading_);
   }
 
   void set_base_velocity(const Vec3& v, const Vec3& w) override {
@@ -176,11 +186,6 @@ class OdeWorld final : public World {
     read_forces();
     dJointGroupEmpty(contact_group_);
   }
-  void query_contacts() override {
-    collide(false);
-    dJointGroupEmpty(contact_group_);
-  }
-
   BodyState body_state(int id) const override {
     BodyState s;
     dBodyID b = bodies_[id];
@@ -268,6 +273,15 @@ class OdeWorld final : public World {
     dJointSetSliderParam(slider_[0], dParamFMax, motor_force_);
     dJointSetSliderParam(slider_[1], dParamVel, vR);
     dJointSetSliderParam(slider_[1], dParamFMax, motor_force_);
+    // Once both motors saturate against the object the velocity feedback no longer acts, and
+    // fingers and object could drift along the closing axis together. The rack that couples a
+    // real gripper's fingers resists that with internal forces: here a stiff spring-damper on
+    // q_L − q_R, pushing the leading finger back and the lagging one on (reaction: the base).
+    const double ed = dJointGetSliderPositionRate(slider_[0]) - dJointGetSliderPositionRate(slider_[1]);
+    const double f = -set_.coupling_stiffness * e - set_.coupling_damping * ed;
+    const Vec3 fL = axis_W_ * f, fR = -axis_W_ * -f;
+    dBodyAddForce(bodies_[desc_.finger_left], fL.x(), fL.y(), fL.z());
+    dBodyAddForce(bodies_[desc_.finger_right], fR.x(), fR.y(), fR.z());
   }
 
   BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
@@ -375,6 +389,9 @@ class OdeWorld final : public World {
       }
       dContact ct{};
       ct.geom = g;
+      const Vec3 n = corrected_normal(id1, id2, c.p_W, c.n_W);
+      for (int a = 0; a < 3; ++a) ct.geom.normal[a] = n[a];
+      contacts_.back().n_W = n;
       ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       if (desc_.material.restitution > 0) {
         ct.surface.mode |= dContactBounce;
@@ -391,6 +408,32 @@ class OdeWorld final : public World {
     }
   }
 
+  // The contact normal from the true surfaces instead of the box faces (see SurfaceNormals).
+  // Candidates, both as "into a from b": b's outward normal and a's inward one. Nearly
+  // opposite surfaces (a tangent contact) average them; otherwise the candidate nearer the box
+  // normal is the face of a face-against-edge contact and wins.
+  Vec3 corrected_normal(int a, int b, const Vec3& p_W, const Vec3& raw) const {
+    Vec3 cand[2];
+    int n = 0;
+    auto lookup = [&](int id, double sign) {
+      if (id < 0) return;
+      const auto& geom = desc_.bodies[id].geometry;
+      if (!geom || !geom->normals) return;
+      const Pose X = body_state(id).X_WB;
+      Vec3 n_B;
+      if (geom->normals->normal_at(X.inverse() * p_W, 1.5 * geom->cell_m, n_B)) cand[n++] = sign * (X.linear() * n_B);
+    };
+    lookup(b, 1.0);
+    lookup(a, -1.0);
+    if (n == 0) return raw;
+    if (n == 2 && cand[0].dot(cand[1]) > 0.9) return (cand[0] + cand[1]).normalized();
+    const Vec3* best = &cand[0];
+    if (n == 2 && cand[1].dot(raw) > cand[0].dot(raw)) best = &cand[1];
+    // A staircase tilts the box normal by up to 45° from the true surface; a lookup further
+    // off than 60° found another surface (a point near an edge of the solid) and is not used.
+    return best->dot(raw) > 0.5 ? *best : raw;
+  }
+
   void read_forces() {
     for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i)
       contacts_[i].f_a_W = Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
@@ -399,6 +442,7 @@ class OdeWorld final : public World {
   WorldDesc desc_;
   Settings set_;
   dWorldID world_;
+  dThreadingImplementationID threading_;
   dSpaceID space_;
   dJointGroupID contact_group_;
   std::vector<dBodyID> bodies_;

@@ -20,6 +20,14 @@ CollisionGeometry decompose_into_boxes(const TriMesh& mesh, double cell_m);
 /// Memoized decomposition keyed by the mesh's content and the cell size (thread-safe).
 std::shared_ptr<const CollisionGeometry> cached_decomposition(const TriMesh& mesh, double cell_m);
 
+/// Penetration depth of two oriented boxes by the separating-axis test over all 15 axes
+/// (face normals of both and their edge cross products): > 0 overlapping by that much along
+/// the best axis, ≤ 0 separated. Engine-independent, so the "gripper starts inside something"
+/// check gives the same answer on every engine.
+double box_penetration(const Pose& X_WA, const Vec3& half_a, const Pose& X_WB, const Vec3& half_b);
+/// Deepest penetration between any part of geometry a (at X_WA) and any of b (at X_WB).
+double max_penetration(const CollisionGeometry& a, const Pose& X_WA, const CollisionGeometry& b, const Pose& X_WB);
+
 /// Volume covered by the boxes (for checks against the mesh volume).
 double total_volume(const CollisionGeometry& g);
 

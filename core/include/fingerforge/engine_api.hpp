@@ -20,9 +20,21 @@ struct BoxPart {
   Vec3 half_extents_m = Vec3::Zero();
 };
 
+/// The true surface normal of a decomposed solid near a point (body frame). Box parts make a
+/// staircase of slanted and curved surfaces; an engine that takes its contact normals from
+/// here instead of from the box faces lets objects slide along slopes as on the real surface
+/// (box steps would otherwise catch on each other and block every guiding cut-out).
+class SurfaceNormals {
+ public:
+  virtual ~SurfaceNormals() = default;
+  /// Outward unit normal of the surface nearest to p_B if it lies within max_dist_m; else false.
+  virtual bool normal_at(const Vec3& p_B, double max_dist_m, Vec3& n_B) const = 0;
+};
+
 struct CollisionGeometry {
   std::vector<BoxPart> boxes;
   double cell_m = 0;  ///< resolution of the decomposition (0: exact)
+  std::shared_ptr<const SurfaceNormals> normals;  ///< null: the boxes are the exact surface
 };
 
 enum class BodyRole { Fixture, Object, GripperBase, FingerLeft, FingerRight };
@@ -95,10 +107,8 @@ class World {
   virtual BodyState body_state(int body) const = 0;
   /// Joint position of the left (0) or right (1) finger, metres from open.
   virtual double finger_position(int side) const = 0;
-  /// Contacts found in the last step (or by the last query_contacts), with forces.
+  /// Contacts found in the last step, with forces.
   virtual const std::vector<Contact>& contacts() const = 0;
-  /// Runs collision detection only, without stepping (for initial-collision checks).
-  virtual void query_contacts() = 0;
 };
 
 class Engine {

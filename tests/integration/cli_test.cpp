@@ -1,0 +1,193 @@
+// The fingerforge program end to end: exit codes, messages and JSON of each command.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cstdio>
+#include <memory>
+
+#include "test_support.hpp"
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+// Runs the built program with arguments; stderr goes to a temp file.
+CliRun run(const std::string& args) {
+  ff::test::TempDir dir;
+  const std::string cmd = std::string(FF_BINARY_DIR) + "/fingerforge " + args + " 2>" + (dir / "err").string();
+  CliRun r{};
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  FILE* e = fopen((dir / "err").c_str(), "r");
+  while (e && (n = fread(buf.data(), 1, buf.size(), e)) > 0) r.err.append(buf.data(), n);
+  if (e) fclose(e);
+  return r;
+}
+
+std::string scen(const std::string& name) { return ff::test::scenario(name).string(); }
+
+}  // namespace
+
+TEST(Cli, HelpForEveryCommand) {
+  for (const char* c : {"", "plugins", "mesh", "validate", "simulate"}) {
+    const CliRun r = run(std::string(c) + " --help");
+    EXPECT_EQ(r.code, 0) << c;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
+  }
+}
+
+TEST(Cli, UnknownCommandIsUsageError) { EXPECT_EQ(run("frobnicate").code, 2); }
+
+TEST(Cli, PluginsListsOdeWithCapabilities) {
+  const CliRun r = run("plugins --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  bool found = false;
+  for (const auto& p : j["plugins"])
+    if (p["kind"] == "engine" && p["name"] == "ode") {
+      found = true;
+      EXPECT_FALSE(p["capabilities"].empty());
+      EXPECT_FALSE(p["path"].template get<std::string>().empty());
+    }
+  EXPECT_TRUE(found) << r.out;
+}
+
+TEST(Cli, PluginsReportsRefusalsFromPluginPath) {
+  const CliRun r = run("plugins --json");
+  ASSERT_EQ(r.code, 0);
+  const std::string cmd = std::string("env FINGERFORGE_PLUGIN_PATH=") + FF_TEST_PLUGIN_DIR + " ";
+  ff::test::TempDir dir;
+  FILE* p = popen((cmd + FF_BINARY_DIR + "/fingerforge plugins --json").c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+  EXPECT_EQ(pclose(p), 0);
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_GE(j["refused"].size(), 3u);
+  bool version = false;
+  for (const auto& x : j["refused"])
+    if (x["reason"].get<std::string>().find("999") != std::string::npos) version = true;
+  EXPECT_TRUE(version) << out;
+}
+
+TEST(Cli, MeshJsonOfAScenarioStl) {
+  const CliRun r = run("mesh --json " + (ff::test::source_dir() / "scenarios/stlbox/lblock.stl").string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["triangles"], 20);
+  EXPECT_NEAR(j["volume_mm3"].get<double>(), 9000, 1e-6);
+  EXPECT_EQ(j["closed"], true);
+  EXPECT_EQ(j["open_edges"], 0);
+  EXPECT_NEAR(j["bbox_max_mm"][0].get<double>(), 30, 1e-6);
+}
+
+TEST(Cli, MeshRefusesBrokenFileWithExit2) {
+  ff::test::TempDir dir;
+  ff::test::write_text(dir / "broken.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 1 2\n");
+  const CliRun r = run("mesh " + (dir / "broken.stl").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("broken.stl"), std::string::npos) << r.err;
+}
+
+TEST(Cli, MeshSolidRefusesOpenMesh) {
+  ff::test::TempDir dir;
+  ff::test::write_text(dir / "open.stl",
+                       "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid x\n");
+  EXPECT_EQ(run("mesh " + (dir / "open.stl").string()).code, 0);
+  const CliRun r = run("mesh --solid " + (dir / "open.stl").string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("3 open edges"), std::string::npos) << r.err;
+}
+
+TEST(Cli, ValidateBracketPrintsPaperFigures) {
+  const CliRun r = run("validate --json " + scen("bracket"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto size = j["object"]["bbox_size_mm"];
+  EXPECT_NEAR(size[0].get<double>(), 35, 0.5);
+  EXPECT_NEAR(size[1].get<double>(), 30, 0.5);
+  EXPECT_NEAR(size[2].get<double>(), 35, 0.5);
+  EXPECT_EQ(j["object"]["mass_g"], 50.0);
+  EXPECT_EQ(j["gripper"]["stroke_mm"], 20.0);
+  EXPECT_EQ(j["gripper"]["force_n"], 50.0);
+  EXPECT_EQ(j["experiments"]["sweep_grasps"], 1246);
+  EXPECT_EQ(j["experiments"]["sweeps"]["z"]["grasps"], 251);
+}
+
+TEST(Cli, ValidateTextForHeatshield) {
+  const CliRun r = run("validate " + scen("heatshield"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("30.00 x 30.00 x 100.00 mm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1526 sweep grasps"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ValidateRefusesTypoWithLocation) {
+  ff::test::TempDir dir;
+  std::FILE* in = std::fopen(scen("cube").c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), in)) > 0) text.append(buf.data(), n);
+  std::fclose(in);
+  text.replace(text.find("mass_g"), 6, "mass_kg");
+  const auto file = ff::test::source_dir() / "scenarios/cube/typo-test.yaml";
+  ff::test::write_text(file, text);
+  const CliRun r = run("validate " + file.string());
+  std::filesystem::remove(file);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("typo-test.yaml:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("object.mass_kg"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SimulateNominalCubeSucceeds) {
+  const CliRun r = run("simulate --json " + scen("cube"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "success");
+  EXPECT_TRUE(j.contains("pose_error_mm"));
+  EXPECT_TRUE(j.contains("pose_error_deg"));
+  EXPECT_TRUE(j.contains("wall_ms"));
+}
+
+TEST(Cli, SimulateBracketOffsetDownIsCollision) {
+  const CliRun r = run("simulate --json --offset z=12 " + scen("bracket"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outcome"], "failure");
+  EXPECT_EQ(j["reason"].get<std::string>().substr(0, 9), "collision");
+}
+
+TEST(Cli, SimulateRecordsTrajectory) {
+  ff::test::TempDir dir;
+  const CliRun r = run("simulate --record " + (dir / "traj.json").string() + " " + scen("cube"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::FILE* f = std::fopen((dir / "traj.json").c_str(), "r");
+  ASSERT_NE(f, nullptr);
+  std::string text;
+  std::array<char, 65536> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) text.append(buf.data(), n);
+  std::fclose(f);
+  const auto j = nlohmann::json::parse(text);
+  EXPECT_GT(j["frames"].size(), 50u);
+  EXPECT_EQ(j["frames"][0]["X_WB"].size(), 5u);
+}
+
+TEST(Cli, SimulateBadOffsetAndUnknownEngine) {
+  EXPECT_EQ(run("simulate --offset q=3 " + scen("cube")).code, 2);
+  const CliRun r = run("simulate --engine warp " + scen("cube"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("ode"), std::string::npos) << r.err;  // lists the known engines
+  const CliRun s = run("simulate --engine-set bogus=1 " + scen("cube"));
+  EXPECT_EQ(s.code, 2);
+  EXPECT_NE(s.err.find("bogus"), std::string::npos) << s.err;
+}

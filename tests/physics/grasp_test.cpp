@@ -1,0 +1,176 @@
+// The grasp protocol on every engine: pinch thresholds against 2μF vs mg, nominal grasps of
+// the small scenarios, a concave object and a grooved finger, collisions, reproducibility.
+#include <gtest/gtest.h>
+
+#include "fingerforge/grasp.hpp"
+#include "fingerforge/grasp_sets.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/registry.hpp"
+#include "fingerforge/scad.hpp"
+#include "test_support.hpp"
+
+using namespace ff;
+
+namespace {
+
+std::vector<std::string> engines() {
+  auto names = Registry::global().names(PluginKind::Engine);
+  if (names.empty()) names.push_back("(none found)");
+  return names;
+}
+
+class EngineGrasp : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
+    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
+  }
+  GraspSimulator simulator(const Scenario& s, FingerPair f) const {
+    return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);
+  }
+  GraspSimulator simulator(const Scenario& s) const { return simulator(s, base_fingers(s)); }
+  PluginPtr<Engine> engine_{nullptr, nullptr};
+};
+
+bool same(const GraspRecord& a, const GraspRecord& b) {
+  return a.outcome == b.outcome && a.reason == b.reason && a.steps == b.steps &&
+         a.X_TO_final.matrix() == b.X_TO_final.matrix() && a.error_mm == b.error_mm;
+}
+
+TriMesh scad_solid(const test::TempDir& dir, const std::string& name, const std::string& code) {
+  const auto file = dir / (name + ".scad");
+  test::write_text(file, code);
+  return load_solid(file, name);
+}
+
+}  // namespace
+
+TEST_P(EngineGrasp, PinchHoldsWhenFrictionExceedsWeight) {
+  // m = 50 g: mg = 0.49 N. 2 μ F = 1.6 N at F = 2 N, i.e. > 1.5 mg: must hold.
+  Scenario s = load_scenario(test::scenario("cube"));
+  s.gripper.force_N = 2.0;
+  const GraspRecord r = simulator(s).nominal_record();
+  EXPECT_TRUE(r.held()) << r.reason;
+}
+
+TEST_P(EngineGrasp, PinchSlipsWhenFrictionBelowWeight) {
+  // 2 μ F = 0.2 N at F = 0.25 N, i.e. < 0.5 mg: must slip out.
+  Scenario s = load_scenario(test::scenario("cube"));
+  s.gripper.force_N = 0.25;
+  const GraspRecord r = simulator(s).nominal_record();
+  EXPECT_EQ(r.outcome, Outcome::Failure);
+  EXPECT_EQ(r.reason_class(), reason::kDropped) << r.reason;
+}
+
+TEST_P(EngineGrasp, NominalCubeAndPegSucceed) {
+  for (const char* name : {"cube", "peg", "stlbox"}) {
+    SCOPED_TRACE(name);
+    const Scenario s = load_scenario(test::scenario(name));
+    const GraspSimulator sim = simulator(s);
+    const GraspRecord r = sim.run(s.X_OT_nominal);
+    EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
+    EXPECT_LT(r.error_mm, 1e-6);
+    int per_finger[2] = {0, 0};
+    for (const Contact& c : r.contacts_at_hold) ++per_finger[(c.body_a == 3 || c.body_b == 3) ? 0 : 1];
+    EXPECT_GE(per_finger[0], 1);
+    EXPECT_GE(per_finger[1], 1);
+    // flat faces on flat fingers: a manifold of several points, not a single one
+    if (std::string(name) != "peg") EXPECT_GE(r.contacts_at_hold.size(), 4u);
+  }
+}
+
+TEST_P(EngineGrasp, GraspIntoTheFixtureIsACollision) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  const GraspRecord r = simulator(s).run(s.X_OT_nominal * offset_pose(Vec3(0, 0, 0.012), Vec3::Zero()));
+  EXPECT_EQ(r.outcome, Outcome::Failure);
+  EXPECT_EQ(r.reason_class(), reason::kCollision) << r.reason;
+}
+
+TEST_P(EngineGrasp, GripperStartingInsideTheObjectIsCollisionInitially) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  // 30 mm sideways and 12 mm deeper, the open left finger starts inside the cube
+  const GraspRecord r = simulator(s).run(s.X_OT_nominal * offset_pose(Vec3(0.030, 0, 0.012), Vec3::Zero()));
+  EXPECT_EQ(r.reason_class(), reason::kCollisionInitially) << r.reason;
+}
+
+TEST_P(EngineGrasp, GraspBesideTheObjectMisses) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  const GraspRecord r = simulator(s).run(s.X_OT_nominal * offset_pose(Vec3(0, 0.05, 0), Vec3::Zero()));
+  EXPECT_EQ(r.reason_class(), reason::kMissed) << r.reason;
+}
+
+TEST_P(EngineGrasp, SameGraspTwiceGivesIdenticalRecords) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  const GraspSimulator sim = simulator(s);
+  const Pose X = s.X_OT_nominal * offset_pose(Vec3(0.002, -0.001, 0.001), Vec3(0, 0, 0.1));
+  const GraspRecord a = sim.run(X), b = sim.run(X);
+  EXPECT_TRUE(same(a, b));
+  EXPECT_TRUE(a.held()) << a.reason;
+}
+
+TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  const GraspSimulator sim = simulator(s);
+  PerturbationSpec spec = s.quality.evaluation;
+  spec.grasps = 40;
+  std::vector<Pose> grasps;
+  for (const auto& g : perturbed_grasps(s.X_OT_nominal, spec, 99)) grasps.push_back(g.X_OT);
+  const auto one = sim.run_batch(grasps, 1), two = sim.run_batch(grasps, 2);
+  ASSERT_EQ(one.size(), two.size());
+  int held = 0;
+  for (std::size_t i = 0; i < one.size(); ++i) {
+    EXPECT_TRUE(same(one[i], two[i])) << "grasp " << i;
+    held += one[i].held();
+  }
+  EXPECT_GT(held, 20);  // ±3 mm, ±8° on a 30 mm cube: most grasps hold
+}
+
+TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {
+  // A U-channel (concave: decomposed into several boxes) pinched across one wall.
+  test::TempDir dir;
+  Scenario s = load_scenario(test::scenario("cube"));
+  const TriMesh u = scad_solid(dir, "uchannel",
+                               "difference() { translate([-15,-15,0]) cube([30,30,25]); translate([-12,-16,3]) cube([24,32,30]); }");
+  test::write_text(dir / "u.stl", "");
+  write_stl(dir / "u.stl", u);
+  s.object.mesh = dir / "u.stl";
+  s.gripper.stroke_m = 0.02;
+  // TCP in the middle of the left wall (x = −13.5 mm), 15 mm up, closing along x
+  s.X_OT_nominal = make_pose(Vec3(-0.0135, 0, 0.017), Vec3(std::numbers::pi, 0, 0));
+  const GraspSimulator sim = simulator(s);
+  EXPECT_GT(sim.model().object_geometry->boxes.size(), 2u);
+  const GraspRecord r = sim.run(s.X_OT_nominal);
+  EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
+  const GraspRecord off = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, 0.004, 0), Vec3::Zero()));
+  EXPECT_TRUE(off.held()) << off.reason;
+}
+
+TEST_P(EngineGrasp, VGrooveFingersCentreThePeg) {
+  // Fingers with a vertical 90° V-groove: a peg grasped off-centre across the groove is pulled
+  // into it, so the object ends closer to the nominal pose than with flat fingers.
+  test::TempDir dir;
+  const Scenario s = load_scenario(test::scenario("peg"));
+  const std::string vfinger =
+      "difference() { translate([-10,-10,-50]) cube([10,20,50]);"
+      " translate([0,0,-51]) rotate([0,0,45]) translate([-5,-5,0]) cube([10,10,52]); }";
+  TriMesh v = scad_solid(dir, "vfinger", vfinger);
+  FingerPair grooved{v, v, "v-groove"};
+  const GraspSimulator flat_sim = simulator(s), v_sim = simulator(s, grooved);
+  const Pose off = s.X_OT_nominal * offset_pose(Vec3(0, 0.003, 0), Vec3::Zero());
+  const GraspRecord flat = flat_sim.run(off), grooved_r = v_sim.run(off);
+  ASSERT_TRUE(flat.held()) << flat.reason;
+  ASSERT_TRUE(grooved_r.held()) << grooved_r.reason;
+  EXPECT_EQ(v_sim.nominal_record().outcome, Outcome::Success);
+  // the groove re-centres the peg (y error small), flat fingers keep the 3 mm offset
+  EXPECT_GT(flat.error_mm, 2.0);
+  EXPECT_LT(grooved_r.error_mm, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEngines, EngineGrasp, ::testing::ValuesIn(engines()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });

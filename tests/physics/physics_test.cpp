@@ -1,0 +1,150 @@
+// Analytic physics cases, run for every engine plugin the registry finds. Each test checks
+// the engine against mechanics, not against its own earlier output.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "fingerforge/collision.hpp"
+#include "fingerforge/engine_api.hpp"
+#include "fingerforge/registry.hpp"
+
+using namespace ff;
+
+namespace {
+
+constexpr double g = 9.81;
+
+std::vector<std::string> engines() {
+  auto names = Registry::global().names(PluginKind::Engine);
+  if (names.empty()) names.push_back("(none found)");
+  return names;
+}
+
+class EnginePhysics : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
+    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
+  }
+  PluginPtr<Engine> engine_{nullptr, nullptr};
+};
+
+std::shared_ptr<const CollisionGeometry> box(const Vec3& half, const Pose& X = Pose::Identity()) {
+  auto gm = std::make_shared<CollisionGeometry>();
+  gm->boxes.push_back({X, half});
+  return gm;
+}
+
+BodyDesc cube_body(double side, double mass, const Pose& X_WB) {
+  BodyDesc b;
+  b.name = "object";
+  b.role = BodyRole::Object;
+  b.mass_kg = mass;
+  b.I_Bcm = Mat3::Identity() * mass * side * side / 6;
+  b.X_WB = X_WB;
+  b.geometry = box(Vec3::Constant(side / 2));
+  return b;
+}
+
+// A long slab whose top face passes through the world origin, tilted by theta about y, and a
+// 30 mm, 50 g cube resting on it.
+WorldDesc incline(double theta, double mu) {
+  WorldDesc d;
+  d.time_step_s = 0.001;
+  d.material = {mu, mu, mu, 0};
+  const Mat3 R = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
+  BodyDesc slab;
+  slab.name = "fixture";
+  slab.role = BodyRole::Fixture;
+  slab.dynamic = false;
+  slab.X_WB.linear() = R;
+  slab.geometry = box(Vec3(0.5, 0.1, 0.01), make_pose(Vec3(0, 0, -0.01), Vec3::Zero()));
+  d.bodies.push_back(slab);
+  Pose X = Pose::Identity();
+  X.linear() = R;
+  X.translation() = R * Vec3(0.2, 0, 0.015);
+  d.bodies.push_back(cube_body(0.03, 0.05, X));
+  return d;
+}
+
+// Displacement of the cube along the slope (downhill positive) after `seconds`.
+double slide(const Engine& e, double theta, double mu, double seconds) {
+  auto w = e.build(incline(theta, mu));
+  const Vec3 p0 = w->body_state(1).X_WB.translation();
+  for (int i = 0; i < std::lround(seconds / 0.001); ++i) w->step();
+  const Vec3 p1 = w->body_state(1).X_WB.translation();
+  const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
+  return (p1 - p0).dot(downhill);
+}
+
+}  // namespace
+
+TEST_P(EnginePhysics, BoxRestsOnFixture) {
+  auto w = engine_->build(incline(0, 0.4));
+  const Vec3 p0 = w->body_state(1).X_WB.translation();
+  double max_depth = 0;
+  for (int i = 0; i < 1000; ++i) {
+    w->step();
+    for (const Contact& c : w->contacts()) max_depth = std::max(max_depth, c.depth_m);
+  }
+  const Vec3 p1 = w->body_state(1).X_WB.translation();
+  EXPECT_LT(max_depth, 0.0005);
+  EXPECT_LT((p1 - p0).norm(), 0.001);
+  EXPECT_LT(w->body_state(1).v_WB.norm(), 1e-3);
+}
+
+TEST_P(EnginePhysics, InclineHoldsBelowFrictionAngle) {
+  const double mu = 0.4, theta_star = std::atan(mu);
+  const double theta = theta_star - 3 * std::numbers::pi / 180;
+  EXPECT_LT(std::abs(slide(*engine_, theta, mu, 1.0)), 0.001);
+}
+
+TEST_P(EnginePhysics, InclineSlidesAboveFrictionAngleWithCoulombAcceleration) {
+  const double mu = 0.4, theta_star = std::atan(mu);
+  const double theta = theta_star + 3 * std::numbers::pi / 180;
+  const double t = 1.0;
+  const double s = slide(*engine_, theta, mu, t);
+  const double a_expected = g * (std::sin(theta) - mu * std::cos(theta));
+  const double a_measured = 2 * s / (t * t);
+  EXPECT_NEAR(a_measured, a_expected, 0.15 * a_expected) << "slid " << s * 1e3 << " mm";
+}
+
+TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
+  WorldDesc d;
+  d.time_step_s = 0.001;
+  BodyDesc none;
+  none.name = "fixture";
+  none.role = BodyRole::Fixture;
+  none.dynamic = false;
+  none.geometry = std::make_shared<CollisionGeometry>();
+  d.bodies.push_back(none);
+  d.bodies.push_back(cube_body(0.03, 0.05, make_pose(Vec3(0, 0, 1), Vec3::Zero())));
+  auto w = engine_->build(d);
+  const int n = 500;
+  for (int i = 0; i < n; ++i) w->step();
+  const double t = n * 0.001;
+  const double fall = 1.0 - w->body_state(1).X_WB.translation().z();
+  EXPECT_NEAR(fall, 0.5 * g * t * t, 0.01 * 0.5 * g * t * t);
+  EXPECT_NEAR(-w->body_state(1).v_WB.z(), g * t, 0.01 * g * t);
+}
+
+TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
+  WorldDesc d = incline(0, 0.4);
+  d.settings["no_such_setting"] = "1";
+  try {
+    engine_->build(d);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_setting"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("known"), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(engines()),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });

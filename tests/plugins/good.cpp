@@ -1,0 +1,8 @@
+// A valid (if useless) optimizer plugin: the registry must accept it.
+#include "fingerforge/plugin_api.hpp"
+
+namespace {
+struct Nothing {};
+const char* const kCaps[] = {"test", nullptr};
+}  // namespace
+FINGERFORGE_PLUGIN(FF_PLUGIN_OPTIMIZER, "test-good", "1.0", "a valid test plugin", Nothing, kCaps)

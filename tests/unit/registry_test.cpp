@@ -1,0 +1,88 @@
+// The plugin registry: the handshake refuses mismatched or foreign shared objects by name and
+// keeps loading the others.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "fingerforge/error.hpp"
+#include "fingerforge/registry.hpp"
+
+using namespace ff;
+
+namespace {
+std::filesystem::path plugin(const std::string& name) { return std::filesystem::path(FF_TEST_PLUGIN_DIR) / (name + ".so"); }
+const PluginRefusal* refusal_for(const Registry& r, const std::filesystem::path& p) {
+  for (const auto& x : r.refusals())
+    if (x.path == p) return &x;
+  return nullptr;
+}
+}  // namespace
+
+TEST(Registry, GoodPluginLoads) {
+  Registry r;
+  ASSERT_TRUE(r.load(plugin("test-plugin-good")));
+  const PluginInfo* p = r.find(PluginKind::Optimizer, "test-good");
+  ASSERT_NE(p, nullptr);
+  EXPECT_EQ(p->version, "1.0");
+  EXPECT_TRUE(p->has("test"));
+}
+
+TEST(Registry, VersionMismatchRefusedNamingBothVersions) {
+  Registry r;
+  EXPECT_FALSE(r.load(plugin("test-plugin-bad-version")));
+  const PluginRefusal* x = refusal_for(r, plugin("test-plugin-bad-version"));
+  ASSERT_NE(x, nullptr);
+  EXPECT_NE(x->reason.find("999"), std::string::npos) << x->reason;
+  EXPECT_NE(x->reason.find("version " + std::to_string(FINGERFORGE_PLUGIN_API_VERSION)), std::string::npos) << x->reason;
+}
+
+TEST(Registry, DescriptorSizeMismatchRefused) {
+  Registry r;
+  EXPECT_FALSE(r.load(plugin("test-plugin-bad-size")));
+  EXPECT_NE(refusal_for(r, plugin("test-plugin-bad-size"))->reason.find("descriptor size"), std::string::npos);
+}
+
+TEST(Registry, MissingEntryPointRefused) {
+  Registry r;
+  EXPECT_FALSE(r.load(plugin("test-plugin-no-entry")));
+  EXPECT_NE(refusal_for(r, plugin("test-plugin-no-entry"))->reason.find("no entry point"), std::string::npos);
+}
+
+TEST(Registry, NotASharedObjectRefused) {
+  const auto bogus = std::filesystem::temp_directory_path() / "fingerforge-bogus-plugin.so";
+  { std::ofstream(bogus) << "not an ELF file"; }
+  Registry r;
+  EXPECT_FALSE(r.load(bogus));
+  EXPECT_NE(refusal_for(r, bogus)->reason.find("dlopen failed"), std::string::npos);
+  std::filesystem::remove(bogus);
+}
+
+TEST(Registry, ScanLoadsGoodOnesAndRefusesTheRest) {
+  Registry r;
+  r.scan({FF_TEST_PLUGIN_DIR});
+  EXPECT_EQ(r.plugins().size(), 1u);  // good; its copy "duplicate" is refused
+  EXPECT_EQ(r.refusals().size(), 4u);
+  const PluginRefusal* dup = refusal_for(r, plugin("test-plugin-good"));
+  const PluginRefusal* dup2 = refusal_for(r, plugin("test-plugin-duplicate"));
+  const PluginRefusal* d = dup ? dup : dup2;
+  ASSERT_NE(d, nullptr);
+  EXPECT_NE(d->reason.find("duplicate"), std::string::npos);
+  EXPECT_NE(d->reason.find("test-plugin-duplicate"), std::string::npos) << d->reason;
+  EXPECT_NE(d->reason.find("test-plugin-good"), std::string::npos) << d->reason;
+}
+
+TEST(Registry, UnknownNameListsKnownOnes) {
+  Registry r;
+  r.load(plugin("test-plugin-good"));
+  try {
+    r.require(PluginKind::Optimizer, "nope");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("test-good"), std::string::npos);
+  }
+}
+
+TEST(Registry, BuildTreeEnginesAreFound) {
+  const Registry& r = Registry::global();
+  EXPECT_NE(r.find(PluginKind::Engine, "ode"), nullptr);
+}

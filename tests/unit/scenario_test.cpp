@@ -1,0 +1,186 @@
+// Scenario parsing: the shipped scenarios match the paper; each kind of mistake is refused
+// with file:line:column, the field's path and what was expected.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "fingerforge/error.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/scenario.hpp"
+#include "fingerforge/units.hpp"
+#include "test_support.hpp"
+
+using namespace ff;
+
+namespace {
+
+std::string read(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Parses the cube scenario with one textual replacement; the file keeps its folder so that
+// relative paths still resolve.
+void expect_error(const std::string& from, const std::string& to, const std::vector<std::string>& needles) {
+  const auto file = test::scenario("cube");
+  std::string text = read(file);
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  text.replace(at, from.size(), to);
+  try {
+    parse_scenario(text, file);
+    FAIL() << "accepted: " << to;
+  } catch (const InputError& e) {
+    for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << "\nmissing: " << n;
+  }
+}
+
+}  // namespace
+
+TEST(Scenario, CubeParsesToSi) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  EXPECT_EQ(s.name, "cube");
+  EXPECT_DOUBLE_EQ(s.object.mass_kg, 0.05);
+  EXPECT_NEAR(s.gripper.stroke_m, 0.040, 1e-12);
+  EXPECT_DOUBLE_EQ(s.gripper.force_N, 50);
+  EXPECT_NEAR(s.X_OT_nominal.translation().z(), 0.020, 1e-12);
+  EXPECT_NEAR(s.X_OT_nominal.linear()(2, 2), -1, 1e-12);  // approach straight down
+  EXPECT_EQ(s.sweep_grasp_count(), 10);
+}
+
+TEST(Scenario, PaperScenariosMatchThePaper) {
+  struct Expect {
+    std::string name;
+    Vec3 bbox_mm;
+    double stroke_mm;
+    int sweeps;
+    std::vector<int> per_axis;
+  };
+  for (const Expect& e : {Expect{"bracket", Vec3(35, 30, 35), 20, 1246, {151, 201, 251, 241, 221, 181}},
+                          Expect{"heatshield", Vec3(30, 30, 100), 70, 1526, {501, 301, 301, 121, 161, 141}}}) {
+    SCOPED_TRACE(e.name);
+    const Scenario s = load_scenario(test::scenario(e.name));
+    const TriMesh m = load_solid(s.object.mesh, "object");
+    const Vec3 size = bounding_box(m).size() * 1e3;
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(size[a], e.bbox_mm[a], 0.5);
+    EXPECT_NEAR(s.object.mass_kg * 1e3, 50, 1e-9);
+    EXPECT_NEAR(s.gripper.stroke_m * 1e3, e.stroke_mm, 1e-9);
+    EXPECT_DOUBLE_EQ(s.gripper.force_N, 50);
+    EXPECT_DOUBLE_EQ(s.material.mu_finger_object, 0.4);
+    EXPECT_EQ(s.sweep_grasp_count(), e.sweeps);
+    ASSERT_EQ(s.sweeps.size(), e.per_axis.size());
+    for (std::size_t i = 0; i < e.per_axis.size(); ++i) EXPECT_EQ(s.sweeps[i].samples(), e.per_axis[i]);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("S"), 1);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("A"), 1);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("W"), 0.1);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("T"), 0.01);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("V"), 0.01);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("C"), 0);
+    EXPECT_DOUBLE_EQ(s.quality.weights.at("R"), 0);
+    ASSERT_TRUE(s.fingers.pfo.has_value());
+    EXPECT_TRUE(analyze_topology(m).closed());
+    EXPECT_TRUE(analyze_topology(m).consistently_oriented());
+  }
+}
+
+TEST(Scenario, BracketPfoStartValuesAreTable2) {
+  const Scenario s = load_scenario(test::scenario("bracket"));
+  std::map<std::string, double> start;
+  for (const auto& p : s.fingers.pfo->params) start[p.name] = p.start;
+  EXPECT_EQ(start, (std::map<std::string, double>{{"diameter", 10}, {"width", 10}, {"cutwidth", 5}, {"cutdepth", 5}, {"cutangle", 45}}));
+  EXPECT_EQ(s.fingers.left.kind, FingerShape::Kind::Round);
+  EXPECT_EQ(s.fingers.right.kind, FingerShape::Kind::Block);
+}
+
+TEST(Scenario, HeatshieldPfoStartValuesAreTable3) {
+  const Scenario s = load_scenario(test::scenario("heatshield"));
+  std::map<std::string, double> start;
+  std::map<std::string, bool> fixed;
+  for (const auto& p : s.fingers.pfo->params) {
+    start[p.name] = p.start;
+    fixed[p.name] = p.fixed;
+  }
+  EXPECT_EQ(start, (std::map<std::string, double>{{"angle", 20}, {"width", 30}, {"dist_x", 13}, {"dist_y", 13}, {"radius", 5},
+                                                 {"height", 5}, {"cutdepth", 15}, {"cutwidth", 30}}));
+  EXPECT_TRUE(fixed["cutdepth"]);
+  EXPECT_TRUE(fixed["cutwidth"]);
+  EXPECT_FALSE(fixed["angle"]);
+}
+
+TEST(Scenario, UnknownKeyNamesLineAndAllowedKeys) {
+  expect_error("mass_g: 50", "mass_kg: 0.05", {"scenario.yaml:", "object.mass_kg", "unknown key", "mass_g"});
+}
+TEST(Scenario, MissingRequiredKey) { expect_error("  mass_g: 50\n", "", {"object.mass_g", "required"}); }
+TEST(Scenario, NegativeMass) { expect_error("mass_g: 50", "mass_g: -5", {"object.mass_g", "out of range"}); }
+TEST(Scenario, WrongType) { expect_error("mass_g: 50", "mass_g: heavy", {"object.mass_g", "not a number"}); }
+TEST(Scenario, NegativeFriction) {
+  expect_error("friction_finger_object: 0.4", "friction_finger_object: -0.1", {"material.friction_finger_object", "out of range"});
+}
+TEST(Scenario, ZeroStroke) { expect_error("stroke_mm: 40", "stroke_mm: 0", {"gripper.stroke_mm", "out of range"}); }
+TEST(Scenario, SweepStepNotPositive) {
+  expect_error("x_mm: {min: -4, step: 2, max: 4}", "x_mm: {min: -4, step: 0, max: 4}", {"experiments.sweeps.x_mm.step", "> 0"});
+}
+TEST(Scenario, SweepMinAboveMax) {
+  expect_error("x_mm: {min: -4, step: 2, max: 4}", "x_mm: {min: 5, step: 2, max: 4}", {"experiments.sweeps.x_mm.min"});
+}
+TEST(Scenario, BadPoseLength) {
+  expect_error("xyz_mm: [0, 0, 20]", "xyz_mm: [0, 20]", {"grasp.nominal.xyz_mm", "3 numbers"});
+}
+TEST(Scenario, MissingMeshFile) { expect_error("mesh: cube.scad", "mesh: nope.stl", {"object.mesh", "does not exist"}); }
+TEST(Scenario, WrongMeshExtension) { expect_error("mesh: cube.scad", "mesh: cube.step", {"object.mesh", "extension"}); }
+TEST(Scenario, BadChoice) { expect_error("method: ifm", "method: magic", {"fingers.method", "pfo, ifm"}); }
+TEST(Scenario, LineAndColumnAreRight) {
+  // mass_g sits on line 7 of the cube scenario (1-based) in column 3
+  const auto file = test::scenario("cube");
+  std::string text = read(file);
+  text.replace(text.find("mass_g: 50"), 10, "mass_g: -1");
+  try {
+    parse_scenario(text, file);
+    FAIL();
+  } catch (const InputError& e) {
+    std::istringstream lines(read(file));
+    std::string line;
+    int n = 0, found = 0;
+    while (std::getline(lines, line)) {
+      ++n;
+      if (line.find("mass_g: 50") != std::string::npos) found = n;
+    }
+    const std::string where = file.string() + ":" + std::to_string(found) + ":";
+    EXPECT_NE(std::string(e.what()).find(where), std::string::npos) << e.what() << " vs " << where;
+  }
+}
+TEST(Scenario, InvalidYaml) {
+  try {
+    parse_scenario("name: [unclosed\n", "x.yaml");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("x.yaml:"), std::string::npos);
+  }
+}
+TEST(Scenario, UrdfGivesStrokeAndForce) {
+  const auto file = test::scenario("cube");
+  std::string text = read(file);
+  text.replace(text.find("  stroke_mm: 40"), 15, "  ");
+  text.replace(text.find("  force_n: 50"), 13, "  ");
+  const Scenario s = parse_scenario(text, file);
+  EXPECT_NEAR(s.gripper.stroke_m, 0.02, 1e-12);  // two joints of 10 mm in the default URDF
+  EXPECT_DOUBLE_EQ(s.gripper.force_N, 50);
+  EXPECT_EQ(s.gripper.base_link, "base");
+  EXPECT_EQ(s.gripper.left_joint, "finger_left_joint");
+}
+TEST(Scenario, BadUrdfRefused) {
+  test::TempDir dir;
+  test::write_text(dir / "g.urdf", "<robot name='x'><link name='a'/></robot>");
+  const auto file = test::scenario("cube");
+  std::string text = read(file);
+  text.replace(text.find("../common/parallel_gripper.urdf"), 31, (dir / "g.urdf").string());
+  try {
+    parse_scenario(text, file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("prismatic"), std::string::npos) << e.what();
+  }
+}
