@@ -369,9 +369,9 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       const double qd = std::max(std::abs(q[0] - q_prev[0]), std::abs(q[1] - q_prev[1])) / dt;
       q_prev[0] = q[0];
       q_prev[1] = q[1];
-      const BodyState ob = w->body_state(kObject);
-      const bool still = qd < P.rest_speed_m_s && ob.v_WB.norm() < P.rest_speed_m_s && ob.w_WB.norm() < 0.05;
-      rest_steps = still ? rest_steps + 1 : 0;
+      // The hand is at rest when its fingers stop (as in the reference procedure); an object
+      // still settling in the fingers is judged by the lift, not by this wait.
+      rest_steps = qd < P.rest_speed_m_s ? rest_steps + 1 : 0;
       if (rest_steps >= 20 && t - t_close0 > 0.02) break;  // 20 ms still
       if (t - t_close0 > P.rest_timeout_s) {
         std::ostringstream os;
@@ -389,7 +389,11 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       const bool closed = w->finger_position(0) > travel - 1e-4;
       return finish(Outcome::Failure, std::string(reason::kMissed) + (closed ? ": fingers closed on nothing" : ": no finger touches the object"));
     }
-    const Pose X_WO_closed = w->body_state(kObject).X_WB;
+    // The material point of the object at the TCP when the hand came to rest: how far it moves
+    // in the TCP frame by the end of the hold is the slip (the reference procedure's measure).
+    const Pose X_WT_closed = w->body_state(kBase).X_WB * m.X_TG.inverse();
+    const Pose X_TO_closed = X_WT_closed.inverse() * w->body_state(kObject).X_WB;
+    const Vec3 p_OQ = X_TO_closed.inverse() * Vec3::Zero();
     // 4. Lift straight up, 5. hold.
     phase = "lift";
     move_base(Vec3::UnitZ(), P.lift_distance_m, P.lift_speed_m_s);
@@ -400,15 +404,20 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     const Pose X_WO = w->body_state(kObject).X_WB;
     const Pose X_WT = w->body_state(kBase).X_WB * m.X_TG.inverse();
     rec.X_TO_final = X_WT.inverse() * X_WO;
-    const double rise = X_WO.translation().z() - X_WO_closed.translation().z();
+    const double slip = (rec.X_TO_final * p_OQ).norm();
     bool on_fixture = false;
     for (const Contact& c : w->contacts()) {
       if (pair_is(c, is_object, env)) on_fixture = true;
       if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
     }
-    if (rise < P.lift_distance_m - P.drop_distance_m || on_fixture || rec.contacts_at_hold.empty()) {
+    bool touch_hold[2] = {false, false};
+    for (const Contact& c : rec.contacts_at_hold) touch_hold[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
+    if (slip > P.drop_distance_m || on_fixture || !touch_hold[0] || !touch_hold[1]) {
       std::ostringstream os;
-      os << reason::kDropped << ": object rose " << rise * 1e3 << " of " << P.lift_distance_m * 1e3 << " mm";
+      os << reason::kDropped << ": ";
+      if (on_fixture) os << "the object is still on the fixture";
+      else if (!touch_hold[0] || !touch_hold[1]) os << "the object lost contact with the " << (touch_hold[0] ? "right" : "left") << " finger";
+      else os << "the object slipped " << slip * 1e3 << " mm in the fingers (limit " << P.drop_distance_m * 1e3 << " mm)";
       return finish(Outcome::Failure, os.str());
     }
     if (!expected) return finish(Outcome::Success, "");

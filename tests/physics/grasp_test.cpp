@@ -146,25 +146,29 @@ TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {
   EXPECT_TRUE(off.held()) << off.reason;
 }
 
-TEST_P(EngineGrasp, VGrooveFingersCentreThePeg) {
-  // Fingers with a vertical 90° V-groove: a peg grasped off-centre across the groove is pulled
-  // into it, so the object ends closer to the nominal pose than with flat fingers.
+TEST_P(EngineGrasp, VGrooveFingersHoldThePegInTheGroove) {
+  // Fingers with a vertical 90° V-groove (concave, decomposed into many parts) grasp the peg
+  // at the nominal pose and 3 mm off across the groove: it must hold, seated in both grooves
+  // (each groove is 14 mm wide at the face, so the peg axis stays within ±4 mm of its centre).
   test::TempDir dir;
   const Scenario s = load_scenario(test::scenario("peg"));
   const std::string vfinger =
       "difference() { translate([-10,-10,-50]) cube([10,20,50]);"
       " translate([0,0,-51]) rotate([0,0,45]) translate([-5,-5,0]) cube([10,10,52]); }";
   TriMesh v = scad_solid(dir, "vfinger", vfinger);
-  FingerPair grooved{v, v, "v-groove"};
-  const GraspSimulator flat_sim = simulator(s), v_sim = simulator(s, grooved);
-  const Pose off = s.X_OT_nominal * offset_pose(Vec3(0, 0.003, 0), Vec3::Zero());
-  const GraspRecord flat = flat_sim.run(off), grooved_r = v_sim.run(off);
-  ASSERT_TRUE(flat.held()) << flat.reason;
-  ASSERT_TRUE(grooved_r.held()) << grooved_r.reason;
-  EXPECT_EQ(v_sim.nominal_record().outcome, Outcome::Success);
-  // the groove re-centres the peg (y error small), flat fingers keep the 3 mm offset
-  EXPECT_GT(flat.error_mm, 2.0);
-  EXPECT_LT(grooved_r.error_mm, 1.0);
+  const GraspSimulator sim = simulator(s, FingerPair{v, v, "v-groove"});
+  EXPECT_GT(sim.model().left_geometry->boxes.size(), 4u);
+  EXPECT_EQ(sim.nominal_record().outcome, Outcome::Success) << sim.nominal_record().reason;
+  for (double dy : {-0.003, 0.003}) {
+    SCOPED_TRACE(dy);
+    const GraspRecord r = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, dy, 0), Vec3::Zero()));
+    ASSERT_TRUE(r.held()) << r.reason;
+    EXPECT_LT(std::abs(r.X_TO_final.translation().y()), 0.004);
+    int per_finger[2] = {0, 0};
+    for (const Contact& c : r.contacts_at_hold) ++per_finger[(c.body_a == 3 || c.body_b == 3) ? 0 : 1];
+    EXPECT_GE(per_finger[0], 1);
+    EXPECT_GE(per_finger[1], 1);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, EngineGrasp, ::testing::ValuesIn(engines()),

@@ -92,7 +92,7 @@ struct ProtocolSpec {
   double hold_s = 0.5;
   double max_penetration_m = 0.005;
   double max_speed_m_s = 5.0;
-  double drop_distance_m = 0.01;  ///< object lagging the lift by more than this: dropped
+  double drop_distance_m = 0.01;  ///< the grasped point slipping more than this in the TCP frame: dropped
 };
 
 struct AlignmentSpec {

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# fingerforge set-up and the two jobs of the README's quick start:
+#   bash setup.sh main   install, build, design fingers for the bracket scenario
+#   bash setup.sh test   install, build, run the test suite (all but the `slow` label)
+# Idempotent: packages already installed are not installed again, an up-to-date build is not
+# rebuilt. Needs root (or sudo) for apt-get on a fresh Debian 12 machine.
+set -euo pipefail
+cd "$(dirname "$0")"
+job="${1:-main}"
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config
+  libeigen3-dev libode-dev libbullet-dev libbullet-extras-dev libsimbody-dev
+  libfcl-dev libccd-dev libnlopt-cxx-dev liburdfdom-dev libqhull-dev
+  libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libcli11-dev
+  libgtest-dev libbenchmark-dev libcgal-dev
+  openscad admesh xvfb xauth
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${packages[@]}"
+fi
+
+launcher=()
+command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+[ -f build/build.ninja ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
+cmake --build build -j2
+
+case "$job" in
+  main)
+    # The main job: the most complete pipeline that exists so far (see README).
+    build/fingerforge validate scenarios/bracket/scenario.yaml
+    build/fingerforge simulate scenarios/bracket/scenario.yaml
+    build/fingerforge simulate scenarios/bracket/scenario.yaml --perturb 100
+    ;;
+  test)
+    cd build && ctest -LE slow -j2 --output-on-failure
+    ;;
+  *)
+    echo "usage: bash setup.sh [main|test]" >&2
+    exit 2
+    ;;
+esac
