@@ -1,1 +1,3 @@
-# plugins: finger generators and optimizers
+# plugins: finger generators and optimizers, one folder each
+ff_add_plugin(ff-fingers-pfo-openscad fingers/pfo-openscad/pfo_openscad.cpp)
+ff_add_plugin(ff-fingers-ifm-imprint fingers/ifm-imprint/ifm_imprint.cpp fingers/ifm-imprint/imprint.cpp fingers/ifm-imprint/height_field_solid.cpp)

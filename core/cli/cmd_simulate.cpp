@@ -54,6 +54,7 @@ int run_perturbed(Session& session, int n, bool json) {
 Command add_simulate_command(CLI::App& app) {
   auto* sub = app.add_subcommand("simulate", "Simulate one grasp (nominal, or --offset from it) and print its record");
   auto opt = std::make_shared<SessionOptions>();
+  opt->base_by_default = true;  // simulate tests the scenario as given unless --method or --fingers
   auto offset = std::make_shared<std::string>();
   auto record = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);

@@ -41,5 +41,6 @@ Command add_plugins_command(CLI::App& app);
 Command add_mesh_command(CLI::App& app);
 Command add_validate_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
+Command add_fingers_command(CLI::App& app);
 
 }  // namespace ff::cli

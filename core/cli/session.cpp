@@ -3,21 +3,57 @@
 #include <sstream>
 
 #include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
 
 namespace ff::cli {
 
 using namespace units;
 
-void add_session_options(CLI::App& sub, SessionOptions& o) {
+void add_finger_options(CLI::App& sub, SessionOptions& o) {
+  sub.add_option("--method", o.method, "Finger method: pfo, ifm, or a fingers plugin's name (default: " +
+                                           std::string(o.base_by_default ? "the base shapes" : "the scenario's fingers.method") + ")");
+  sub.add_option("--param", o.params, "Finger parameter name=value in its unit (repeatable), e.g. --param depth=1.5");
+  sub.add_option("--fingers", o.fingers_dir, "Use left.stl and right.stl from this folder (as written by fingerforge fingers)");
+}
+
+FingerChoice choose_fingers(const SessionOptions& o, const Scenario& s, const TriMesh& object) {
+  FingerChoice c;
+  if (!o.fingers_dir.empty()) {
+    if (!o.method.empty() || !o.params.empty()) throw InputError("--fingers cannot be combined with --method or --param");
+    const std::filesystem::path dir = o.fingers_dir;
+    c.fingers.pair.left = read_mesh(dir / "left.stl").mesh;
+    c.fingers.pair.right = read_mesh(dir / "right.stl").mesh;
+    require_solid(c.fingers.pair.left, (dir / "left.stl").string());
+    require_solid(c.fingers.pair.right, (dir / "right.stl").string());
+    c.fingers.pair.description = "from " + dir.string();
+    c.fingers.pair.method = "file";
+    set_mounts(c.fingers.pair, s);
+    return c;
+  }
+  const std::string method = !o.method.empty() ? o.method : o.base_by_default && o.params.empty() ? "" : s.fingers.method;
+  if (method.empty() || method == "base") {
+    if (!o.params.empty()) throw InputError("--param needs a finger method (--method pfo|ifm)");
+    c.fingers.pair = base_fingers(s);
+    return c;
+  }
+  c.method = load_finger_method(Registry::global(), s, method);
+  c.values = parse_param_terms(o.params);
+  c.fingers = generate_fingers(*c.method, s, object, c.values);
+  return c;
+}
+
+void add_session_options(CLI::App& sub, SessionOptions& o, bool fingers) {
   sub.add_option("SCENARIO", o.scenario, "Scenario YAML file")->required();
+  if (fingers) add_finger_options(sub, o);
   sub.add_option("--engine", o.engine, "Physics engine plugin (default: the scenario's engine.name)");
   sub.add_option("--engine-set", o.engine_set, "Engine setting key=value (repeatable), over the scenario's");
   sub.add_option("--threads", o.threads, "Threads for grasp batches (default: all cores)")->check(CLI::NonNegativeNumber);
   sub.add_option("--seed", o.seed, "Random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
 }
 
-Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)) {
+Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)), object(load_solid(scenario.object.mesh, "object")) {
   engine_name = o.engine.empty() ? scenario.engine.name : o.engine;
   engine_settings = o.engine.empty() || o.engine == scenario.engine.name ? scenario.engine.settings
                                                                         : std::map<std::string, std::string>{};
@@ -30,7 +66,12 @@ Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)) 
   engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
   threads = o.threads;
   seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
-  model = std::make_shared<const GraspModel>(compile_model(scenario, base_fingers(scenario)));
+  choice = choose_fingers(o, scenario, object);
+  use_fingers(choice.fingers.pair);
+}
+
+void Session::use_fingers(FingerPair fingers) {
+  model = std::make_shared<const GraspModel>(compile_model(scenario, std::move(fingers), &object));
   simulator = std::make_unique<GraspSimulator>(*engine, model, engine_settings);
 }
 

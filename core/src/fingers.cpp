@@ -1,6 +1,10 @@
 #include "fingerforge/fingers.hpp"
 
+#include <numbers>
+
 namespace ff {
+
+const char* to_string(Side s) { return s == Side::Left ? "left" : "right"; }
 
 TriMesh finger_shape_mesh(const FingerShape& f) {
   if (f.kind == FingerShape::Kind::Block) {
@@ -14,8 +18,28 @@ TriMesh finger_shape_mesh(const FingerShape& f) {
   return make_cylinder_mesh(f.thickness_m / 2, f.length_m, 64, X);
 }
 
+void set_mounts(FingerPair& pair, const Scenario& s) {
+  pair.mount_z_left_m = bounding_box(pair.left).min.z();
+  pair.mount_z_right_m = bounding_box(pair.right).min.z();
+  pair.tcp_depth_m = s.fingers.tcp_depth_m;
+}
+
 FingerPair base_fingers(const Scenario& s) {
-  return {finger_shape_mesh(s.fingers.left), finger_shape_mesh(s.fingers.right), "base shapes"};
+  FingerPair p;
+  p.left = finger_shape_mesh(s.fingers.left);
+  p.right = finger_shape_mesh(s.fingers.right);
+  p.description = "base shapes";
+  p.method = "base";
+  set_mounts(p, s);
+  return p;
+}
+
+Pose X_TF_open(const Scenario& s, Side side) {
+  const double gap_open = s.gripper.closed_gap_m + s.gripper.stroke_m;
+  Pose X = Pose::Identity();
+  if (side == Side::Right) X.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()).toRotationMatrix();
+  X.translation() = Vec3(side == Side::Left ? -gap_open / 2 : gap_open / 2, 0, s.fingers.tcp_depth_m);
+  return X;
 }
 
 }  // namespace ff

@@ -132,11 +132,8 @@ GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* o
   m.finger_reach_m = reach;
   const double gap_open = s.gripper.closed_gap_m + s.gripper.stroke_m;
   const double tip = s.fingers.tcp_depth_m;
-  m.X_TFl_open = Pose::Identity();
-  m.X_TFl_open.translation() = Vec3(-gap_open / 2, 0, tip);
-  m.X_TFr_open = Pose::Identity();
-  m.X_TFr_open.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()).toRotationMatrix();
-  m.X_TFr_open.translation() = Vec3(gap_open / 2, 0, tip);
+  m.X_TFl_open = X_TF_open(s, Side::Left);
+  m.X_TFr_open = X_TF_open(s, Side::Right);
   m.X_TG = Pose::Identity();
   m.X_TG.translation() = Vec3(0, 0, tip - reach);
   // The gripper body: a box behind the mount plane, wide enough to carry both open fingers.

@@ -50,12 +50,28 @@ const std::string& openscad_version() {
   return version;
 }
 
-std::filesystem::path render_scad(const std::filesystem::path& script, const std::map<std::string, double>& defines,
+std::filesystem::path render_scad(const std::filesystem::path& script, const std::map<std::string, double>& numbers,
                                   double timeout_s) {
+  std::map<std::string, std::string> defines;
+  for (const auto& [k, v] : numbers) defines[k] = format_define(v);
+  return render_scad_expr(script, defines, timeout_s);
+}
+
+std::string scad_string(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::filesystem::path render_scad_expr(const std::filesystem::path& script, const std::map<std::string, std::string>& defines,
+                                       double timeout_s) {
   const std::string text = read_file(script);
   std::ostringstream key;
   key << openscad_version() << '\n' << text << '\n';
-  for (const auto& [k, v] : defines) key << k << '=' << format_define(v) << '\n';
+  for (const auto& [k, v] : defines) key << k << '=' << v << '\n';
   char hash[17];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key.str())));
   const std::filesystem::path dir = cache_dir() / "scad";
@@ -71,7 +87,7 @@ std::filesystem::path render_scad(const std::filesystem::path& script, const std
   std::vector<std::string> argv{"openscad", "-o", tmp.string()};
   for (const auto& [k, v] : defines) {
     argv.push_back("-D");
-    argv.push_back(k + "=" + format_define(v));
+    argv.push_back(k + "=" + v);
   }
   argv.push_back(std::filesystem::absolute(script).string());
   const ProcessResult r = run_process(argv, timeout_s);

@@ -210,12 +210,14 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     s.fingers.right = read_shape(base.map("right"));
     base.finish();
     s.fingers.tcp_depth_m = f.number_in("tcp_depth_mm", 0, 1000, 10.0) * kMmToM;
-    s.fingers.method = f.choice("method", {"pfo", "ifm"}, "pfo");
+    s.fingers.method = f.string("method", "pfo");
+    s.fingers.min_wall_m = f.number_in("min_wall_mm", 0.1, 100, 1.0) * kMmToM;
     if (f.has("pfo")) {
       Fields pf = f.map("pfo");
       PfoSpec pfo;
       pfo.script = relative_file(pf, "script", dir, {".scad"});
       pfo.params = read_params(pf.map("parameters"));
+      pfo.timeout_s = pf.number_in("timeout_s", 1, 3600, 120.0);
       pf.finish();
       s.fingers.pfo = pfo;
     } else {

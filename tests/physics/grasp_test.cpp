@@ -76,7 +76,9 @@ TEST_P(EngineGrasp, NominalCubeAndPegSucceed) {
     EXPECT_GE(per_finger[0], 1);
     EXPECT_GE(per_finger[1], 1);
     // flat faces on flat fingers: a manifold of several points, not a single one
-    if (std::string(name) != "peg") EXPECT_GE(r.contacts_at_hold.size(), 4u);
+    if (std::string(name) != "peg") {
+      EXPECT_GE(r.contacts_at_hold.size(), 4u);
+    }
   }
 }
 
@@ -156,7 +158,10 @@ TEST_P(EngineGrasp, VGrooveFingersHoldThePegInTheGroove) {
       "difference() { translate([-10,-10,-50]) cube([10,20,50]);"
       " translate([0,0,-51]) rotate([0,0,45]) translate([-5,-5,0]) cube([10,10,52]); }";
   TriMesh v = scad_solid(dir, "vfinger", vfinger);
-  const GraspSimulator sim = simulator(s, FingerPair{v, v, "v-groove"});
+  FingerPair vv;
+  vv.left = vv.right = v;
+  vv.description = "v-groove";
+  const GraspSimulator sim = simulator(s, vv);
   EXPECT_GT(sim.model().left_geometry->boxes.size(), 4u);
   EXPECT_EQ(sim.nominal_record().outcome, Outcome::Success) << sim.nominal_record().reason;
   for (double dy : {-0.003, 0.003}) {

@@ -26,8 +26,9 @@ struct DepthImage {
 };
 
 /// Casts every column of the grid against the mesh (already in the frame whose z is the
-/// viewing direction). Crossings are paired by parity; a column that crosses an odd number of
-/// times (an open mesh) keeps its even prefix. O(triangles × columns each covers).
+/// viewing direction; outward normals). Inside is where the winding number of the crossings
+/// is positive, so a column through a shared edge or vertex counts it once; an interval left
+/// open at the end (an open mesh) is dropped. O(triangles × columns each covers).
 DepthImage layered_depth_image(const TriMesh& mesh, const ColumnGrid& grid);
 
 }  // namespace ff

@@ -4,6 +4,7 @@
 // TCP frame shifted along −x_T; the right finger's is rotated by π about z_T and shifted along
 // +x_T, so both fingers close along their own +x_F.
 #pragma once
+#include <map>
 #include <string>
 
 #include "fingerforge/mesh.hpp"
@@ -11,14 +12,28 @@
 
 namespace ff {
 
+enum class Side { Left, Right };
+const char* to_string(Side s);
+
 struct FingerPair {
   TriMesh left, right;       ///< metres, in their finger frames
-  std::string description;   ///< e.g. "base shapes" or "pfo diameter=10 ..."
+  std::string description;   ///< e.g. "base shapes" or "pfo-openscad diameter=10 ..."
+  std::string method;        ///< generator that made them ("base" for the scenario's base shapes)
+  std::map<std::string, double> params;  ///< the values they were made with (parameter units)
+  /// The mounting face of each finger: the plane z_F = mount_z (its back end), normal −z_F,
+  /// where it is bolted to the gripper's jaw. The TCP lies tcp_depth in front of the tips.
+  double mount_z_left_m = 0, mount_z_right_m = 0;
+  double tcp_depth_m = 0;
+  const TriMesh& mesh(Side s) const { return s == Side::Left ? left : right; }
 };
 
 /// The scenario's base finger shapes (blocks and round fingers), no cut-out.
 FingerPair base_fingers(const Scenario& s);
 /// One base shape as a closed mesh in its finger frame.
 TriMesh finger_shape_mesh(const FingerShape& shape);
+/// Pose of a finger frame in the TCP frame with the gripper fully open.
+Pose X_TF_open(const Scenario& s, Side side);
+/// Fills mount planes and TCP depth of a pair from its meshes and the scenario.
+void set_mounts(FingerPair& pair, const Scenario& s);
 
 }  // namespace ff

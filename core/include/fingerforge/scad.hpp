@@ -17,6 +17,13 @@ std::filesystem::path cache_dir();
 std::filesystem::path render_scad(const std::filesystem::path& script, const std::map<std::string, double>& defines,
                                   double timeout_s = 120.0);
 
+/// The same with each definition given as an OpenSCAD expression (a number, or a string made
+/// with scad_string), e.g. {"finger", scad_string("left")}.
+std::filesystem::path render_scad_expr(const std::filesystem::path& script, const std::map<std::string, std::string>& defines,
+                                       double timeout_s = 120.0);
+/// An OpenSCAD string literal for `text`, quotes and backslashes escaped.
+std::string scad_string(const std::string& text);
+
 /// "OpenSCAD version 2021.01" or throws when openscad is not installed.
 const std::string& openscad_version();
 

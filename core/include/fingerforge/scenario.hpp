@@ -64,6 +64,7 @@ struct GripperSpec {
 struct PfoSpec {
   std::filesystem::path script;
   std::vector<ParamSpec> params;
+  double timeout_s = 120;  ///< one openscad render; longer is an error naming the script
 };
 
 struct IfmSpec {
@@ -74,7 +75,8 @@ struct IfmSpec {
 struct FingersSpec {
   FingerShape left, right;
   double tcp_depth_m = 0.01;  ///< distance from the fingertips back to the TCP along the approach axis
-  std::string method = "pfo";  ///< "pfo" or "ifm"
+  std::string method = "pfo";  ///< "pfo", "ifm" or the name of a fingers plugin
+  double min_wall_m = 0.001;   ///< thinnest printable wall; thinner designs are refused
   std::optional<PfoSpec> pfo;
   IfmSpec ifm;
 };

@@ -1,0 +1,89 @@
+// `fingerforge fingers SCENARIO [--method pfo|ifm] [--param k=v ...] -o DIR`: generates a
+// finger pair and writes it printable: left.stl and right.stl (binary, mm, outward normals)
+// and fingers.json (parameters, volumes, bounding boxes, thinnest wall, mount frames).
+#include <filesystem>
+
+#include "common.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/units.hpp"
+#include "session.hpp"
+
+namespace ff::cli {
+
+using namespace units;
+
+nlohmann::json finger_pair_json(const GeneratedFingers& g, const Scenario& s) {
+  nlohmann::json fingers = nlohmann::json::object();
+  for (Side side : {Side::Left, Side::Right}) {
+    const TriMesh& m = g.pair.mesh(side);
+    const PrintCheck& c = side == Side::Left ? g.left_check : g.right_check;
+    const Aabb b = bounding_box(m);
+    const double mount_z = side == Side::Left ? g.pair.mount_z_left_m : g.pair.mount_z_right_m;
+    fingers[to_string(side)] = {
+        {"file", std::string(to_string(side)) + ".stl"},
+        {"triangles", m.triangle_count()},
+        {"volume_mm3", signed_volume(m) * 1e9},
+        {"bbox_min_mm", mm3(b.min)},
+        {"bbox_max_mm", mm3(b.max)},
+        {"min_wall_mm", c.min_wall_m * kMToMm},
+        {"closed", c.topology.closed()},
+        {"consistently_oriented", c.topology.consistently_oriented()},
+        {"self_intersections", c.self_intersections},
+        {"degenerate_triangles", c.topology.degenerate_triangles},
+        // The finger is bolted on at its back end: the plane z_F = mount_z, normal −z_F.
+        {"mount", {{"plane_z_mm", mount_z * kMToMm}, {"normal", {0, 0, -1}}, {"X_TF_open", pose_json(X_TF_open(s, side))}}},
+    };
+  }
+  return {{"method", g.pair.method},
+          {"parameters", g.pair.params},
+          {"description", g.pair.description},
+          {"frame", "finger frame: inner face x=0, body x<0, tip z=0, mount at z=-length (docs/frames.md)"},
+          {"tcp_depth_mm", g.pair.tcp_depth_m * kMToMm},
+          {"min_wall_required_mm", s.fingers.min_wall_m * kMToMm},
+          {"fingers", fingers}};
+}
+
+Command add_fingers_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("fingers", "Generate a finger pair and write printable STL files and fingers.json");
+  auto opt = std::make_shared<SessionOptions>();
+  auto out = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  sub->add_option("SCENARIO", opt->scenario, "Scenario YAML file")->required();
+  add_finger_options(*sub, *opt);
+  sub->add_option("-o,--output", *out, "Folder to write left.stl, right.stl and fingers.json into")->required();
+  sub->add_flag("--json", *json, "Print fingers.json on stdout too");
+  return {sub, [=] {
+            const Scenario s = load_scenario(opt->scenario);
+            const TriMesh object = load_solid(s.object.mesh, "object");
+            const FingerChoice choice = choose_fingers(*opt, s, object);
+            GeneratedFingers g = choice.fingers;
+            if (!choice.method) {  // base shapes: still checked like generated ones
+              g.left_check = check_printable(g.pair.left, s.fingers.ifm.cell_m);
+              g.right_check = check_printable(g.pair.right, s.fingers.ifm.cell_m);
+            }
+            const nlohmann::json report = finger_pair_json(g, s);
+            const std::filesystem::path dir = *out;
+            std::error_code ec;
+            std::filesystem::create_directories(dir, ec);
+            if (ec) throw RuntimeError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+            write_stl(dir / "left.stl", g.pair.left, "fingerforge left finger " + g.pair.method);
+            write_stl(dir / "right.stl", g.pair.right, "fingerforge right finger " + g.pair.method);
+            write_file_atomic(dir / "fingers.json", report.dump(2) + "\n");
+            if (*json) {
+              std::cout << report.dump(2) << '\n';
+            } else {
+              std::printf("%s\n", g.pair.description.c_str());
+              for (Side side : {Side::Left, Side::Right}) {
+                const auto& f = report["fingers"][to_string(side)];
+                std::printf("  %-5s %6zu triangles, %8.1f mm^3, thinnest wall %.2f mm -> %s\n", to_string(side),
+                            f["triangles"].get<std::size_t>(), f["volume_mm3"].get<double>(), f["min_wall_mm"].get<double>(),
+                            (dir / f["file"].get<std::string>()).c_str());
+              }
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace ff::cli

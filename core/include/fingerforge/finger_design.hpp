@@ -1,0 +1,48 @@
+// From a method name and parameter values to a checked, printable finger pair: finds the
+// generator plugin, resolves the values against its declared parameters, generates, and
+// runs the printability checks on both fingers.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/printability.hpp"
+#include "fingerforge/registry.hpp"
+
+namespace ff {
+
+/// "pfo" → "pfo-openscad", "ifm" → "ifm-imprint"; any other name is taken as a plugin name.
+std::string finger_plugin_name(const std::string& method);
+
+/// Applies scenario overrides (`fingers.<method>.parameters`) to a generator's defaults by
+/// name; an override naming no declared parameter is an InputError listing the known ones.
+std::vector<ParamSpec> apply_overrides(std::vector<ParamSpec> defaults, const std::vector<ParamSpec>& overrides,
+                                       const std::string& where);
+
+/// Start values for every parameter, replaced by `given` where it names one. A name that is
+/// not declared is an InputError; a value outside [min, max] (or a changed fixed parameter)
+/// is an InvalidDesign, which the optimizer scores as Q = 0.
+ParamValues resolve_values(const std::vector<ParamSpec>& specs, const ParamValues& given);
+
+/// Parses "name=value" terms (value in the parameter's unit).
+ParamValues parse_param_terms(const std::vector<std::string>& terms);
+
+struct FingerMethod {
+  std::string plugin;  ///< plugin name
+  PluginPtr<FingerGenerator> generator{nullptr, nullptr};
+  std::vector<ParamSpec> params;
+};
+
+FingerMethod load_finger_method(const Registry& registry, const Scenario& s, const std::string& method);
+
+struct GeneratedFingers {
+  FingerPair pair;
+  PrintCheck left_check, right_check;
+};
+
+/// Generates and checks a pair. InvalidDesign when the generator refuses or a finger fails
+/// the printability checks (the message says which finger and what).
+GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s, const TriMesh& object,
+                                  const ParamValues& values);
+
+}  // namespace ff

@@ -1,0 +1,126 @@
+#include "fingerforge/finger_design.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "fingerforge/error.hpp"
+
+namespace ff {
+namespace {
+
+std::string known_names(const std::vector<ParamSpec>& specs) {
+  std::string out;
+  for (const auto& p : specs) out += (out.empty() ? "" : ", ") + p.name + (p.unit.empty() ? "" : " [" + p.unit + "]");
+  return out.empty() ? "(none)" : out;
+}
+
+}  // namespace
+
+std::string finger_plugin_name(const std::string& method) {
+  if (method == "pfo") return "pfo-openscad";
+  if (method == "ifm") return "ifm-imprint";
+  return method;
+}
+
+std::vector<ParamSpec> apply_overrides(std::vector<ParamSpec> defaults, const std::vector<ParamSpec>& overrides,
+                                       const std::string& where) {
+  for (const ParamSpec& o : overrides) {
+    bool found = false;
+    for (ParamSpec& d : defaults) {
+      if (d.name != o.name) continue;
+      if (d.unit != o.unit)
+        throw InputError(where + "." + o.name + (o.unit.empty() ? "" : "_" + o.unit) + ": parameter '" + o.name +
+                         "' is in " + (d.unit.empty() ? "no unit (write the key without a suffix)" : d.unit) +
+                         (d.unit.empty() ? "" : " (write the key as " + d.name + "_" + d.unit + ")"));
+      d.start = o.start;
+      d.min = o.min;
+      d.max = o.max;
+      d.fixed = o.fixed;
+      found = true;
+    }
+    if (!found) throw InputError(where + ": unknown parameter '" + o.name + "'; known: " + known_names(defaults));
+  }
+  return defaults;
+}
+
+ParamValues resolve_values(const std::vector<ParamSpec>& specs, const ParamValues& given) {
+  ParamValues out;
+  for (const auto& p : specs) out[p.name] = p.start;
+  for (const auto& [name, v] : given) {
+    const ParamSpec* spec = nullptr;
+    for (const auto& p : specs)
+      if (p.name == name) spec = &p;
+    if (!spec) throw InputError("parameter '" + name + "' is not one of this method's: " + known_names(specs));
+    if (!std::isfinite(v)) throw InvalidDesign("parameter " + name + " = " + std::to_string(v) + " is not a number");
+    if (spec->fixed && v != spec->start) {
+      std::ostringstream o;
+      o << "parameter " << name << " is fixed at " << spec->start << ' ' << spec->unit << "; " << v << " was given";
+      throw InvalidDesign(o.str());
+    }
+    if (v < spec->min || v > spec->max) {
+      std::ostringstream o;
+      o << "parameter " << name << " = " << v << ' ' << spec->unit << " is outside its bounds [" << spec->min << ", "
+        << spec->max << "]";
+      throw InvalidDesign(o.str());
+    }
+    out[name] = v;
+  }
+  return out;
+}
+
+ParamValues parse_param_terms(const std::vector<std::string>& terms) {
+  ParamValues out;
+  for (const std::string& t : terms) {
+    const auto eq = t.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--param '" + t + "': expected name=value, e.g. cutdepth=4.5");
+    const std::string value = t.substr(eq + 1);
+    std::size_t used = 0;
+    double v = 0;
+    try {
+      v = std::stod(value, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != value.size())
+      throw InputError("--param '" + t + "': '" + value + "' is not a number (units are the parameter's own: mm or deg)");
+    out[t.substr(0, eq)] = v;
+  }
+  return out;
+}
+
+FingerMethod load_finger_method(const Registry& registry, const Scenario& s, const std::string& method) {
+  FingerMethod m;
+  m.plugin = finger_plugin_name(method);
+  m.generator = registry.create<FingerGenerator>(PluginKind::Fingers, m.plugin);
+  m.params = m.generator->parameters(s);
+  return m;
+}
+
+GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s, const TriMesh& object,
+                                  const ParamValues& values) {
+  FingerRequest req;
+  req.scenario = &s;
+  req.object = &object;
+  req.values = resolve_values(method.params, values);
+  GeneratedFingers g;
+  g.pair = method.generator->generate(req);
+  g.pair.method = method.plugin;
+  g.pair.params = req.values;
+  std::ostringstream d;
+  d << method.plugin;
+  for (const auto& [k, v] : req.values) d << ' ' << k << '=' << v;
+  g.pair.description = d.str();
+  set_mounts(g.pair, s);
+  const double cell = s.fingers.ifm.cell_m;
+  g.left_check = check_printable(g.pair.left, cell);
+  g.right_check = check_printable(g.pair.right, cell);
+  for (Side side : {Side::Left, Side::Right}) {
+    const PrintCheck& c = side == Side::Left ? g.left_check : g.right_check;
+    const std::string problems = c.problems(s.fingers.min_wall_m);
+    if (!problems.empty())
+      throw InvalidDesign(std::string(to_string(side)) + " finger (" + g.pair.description + ") is not printable: " + problems);
+  }
+  return g;
+}
+
+}  // namespace ff

@@ -1,0 +1,34 @@
+// A finger as a two-sided height field over its footprint in the (y, z) plane of the finger
+// frame: at every node the finger's material spans x ∈ [back, front]. Block and round base
+// shapes are exactly this (a round finger's front and back meet at its rim), and so is any
+// base shape with an imprint cut from the front and the stroke's sweep cut from the back.
+// Meshing it gives a closed, consistently oriented solid by construction.
+#pragma once
+#include <vector>
+
+#include "fingerforge/mesh.hpp"
+#include "fingerforge/scenario.hpp"
+
+namespace ff::ifm {
+
+struct HeightFieldSolid {
+  int ny = 0, nz = 0;       ///< nodes across (y) and along (z) the finger
+  double y0 = 0, z0 = 0;    ///< position of node (0, 0), m
+  double dy = 0, dz = 0;    ///< node spacing, m
+  std::vector<double> front, back;  ///< x of the material's front and back faces per node, m
+
+  double y(int j) const { return y0 + dy * j; }
+  double z(int k) const { return z0 + dz * k; }
+  int index(int j, int k) const { return k * ny + j; }
+  bool on_rim(int j, int k) const { return j == 0 || k == 0 || j == ny - 1 || k == nz - 1; }
+};
+
+/// The base shape sampled at (at most) `cell_m` spacing: a block is flat front and back; a
+/// round finger (axis along z, touching x = 0) has front and back on its circle.
+HeightFieldSolid base_height_field(const FingerShape& shape, double cell_m);
+
+/// The closed triangle mesh of the solid, in the finger frame (m). Rim nodes where front and
+/// back coincide share one vertex, so a round finger's sides close without slivers.
+TriMesh mesh_height_field_solid(const HeightFieldSolid& h);
+
+}  // namespace ff::ifm

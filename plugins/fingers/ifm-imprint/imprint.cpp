@@ -1,0 +1,166 @@
+#include "imprint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "fingerforge/fingers_api.hpp"
+
+namespace ff::ifm {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// A map over the margin-extended node grid.
+struct Grid {
+  int ny = 0, nz = 0;
+  std::vector<double> v;
+  Grid(int ny_, int nz_, double fill) : ny(ny_), nz(nz_), v(static_cast<std::size_t>(ny_) * nz_, fill) {}
+  double& at(int j, int k) { return v[static_cast<std::size_t>(k) * ny + j]; }
+  double at(int j, int k) const { return v[static_cast<std::size_t>(k) * ny + j]; }
+};
+
+// out(p) = min over nodes q within radius of in(q) + profile(|p − q|): grey-scale erosion of
+// the free space in front of the finger with a radially symmetric structuring element.
+template <class Profile>
+Grid erode(const Grid& in, double dy, double dz, double radius, Profile profile) {
+  if (radius <= 0) return in;
+  const int ry = static_cast<int>(std::floor(radius / dy + 1e-9)), rz = static_cast<int>(std::floor(radius / dz + 1e-9));
+  struct Tap {
+    int dj, dk;
+    double add;
+  };
+  std::vector<Tap> taps;
+  for (int dk = -rz; dk <= rz; ++dk)
+    for (int dj = -ry; dj <= ry; ++dj) {
+      const double d = std::hypot(dj * dy, dk * dz);
+      if (d <= radius + 1e-12) taps.push_back({dj, dk, profile(d)});
+    }
+  Grid out(in.ny, in.nz, kInf);
+  for (int k = 0; k < in.nz; ++k)
+    for (int j = 0; j < in.ny; ++j) {
+      double best = kInf;
+      for (const Tap& t : taps) {
+        const int jj = j + t.dj, kk = k + t.dk;
+        if (jj < 0 || kk < 0 || jj >= in.ny || kk >= in.nz) continue;
+        best = std::min(best, in.at(jj, kk) + t.add);
+      }
+      out.at(j, k) = best;
+    }
+  return out;
+}
+
+}  // namespace
+
+ObjectColumns object_columns(const TriMesh& object_F, const HeightFieldSolid& base, int margin) {
+  TriMesh m = object_F;
+  for (Vec3& p : m.vertices) p = Vec3(p.y(), p.z(), p.x());
+  ColumnGrid g;
+  g.dx = base.dy;
+  g.dy = base.dz;
+  g.nx = base.ny + 2 * margin;
+  g.ny = base.nz + 2 * margin;
+  g.x0 = base.y0 - margin * base.dy;
+  g.y0 = base.z0 - margin * base.dz;
+  ObjectColumns c;
+  c.image = layered_depth_image(m, g);
+  c.margin = margin;
+  return c;
+}
+
+double first_contact(const ObjectColumns& cols, const HeightFieldSolid& base) {
+  double u = kInf;
+  for (int k = 0; k < base.nz; ++k)
+    for (int j = 0; j < base.ny; ++j) {
+      const double front = base.front[base.index(j, k)];
+      for (const auto& [a, b] : cols.at(j, k))
+        if (a >= front) u = std::min(u, a - front);  // an interval ahead of the face
+    }
+  return u;
+}
+
+HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols, double shift_m, double travel_m,
+                         const ImprintParams& p, const std::string& finger_name) {
+  const int M = cols.margin;
+  const int NY = base.ny + 2 * M, NZ = base.nz + 2 * M;
+  auto clamp_node = [&](int J, int K) {
+    return base.index(std::clamp(J - M, 0, base.ny - 1), std::clamp(K - M, 0, base.nz - 1));
+  };
+  // A: the lowest x the swept object reaches from the front; B: the highest it reaches from behind.
+  Grid A(NY, NZ, kInf), B(NY, NZ, -kInf);
+  for (int K = 0; K < NZ; ++K)
+    for (int J = 0; J < NY; ++J) {
+      const int n = clamp_node(J, K);
+      const double front = base.front[n], back = base.back[n];
+      for (const auto& [a, b] : cols.image.at(J, K)) {
+        // In the frame of the finger at the imprint pose the column's interval is
+        // [a + shift − travel, b + shift − travel]; swept back over the travel it spans:
+        const double lo = a + shift_m - travel_m, hi = b + shift_m;
+        if (hi >= front) A.at(J, K) = std::min(A.at(J, K), lo);  // reaches the face: cut from the front
+        else if (lo <= back) B.at(J, K) = std::max(B.at(J, K), hi);  // only behind: cut from the back
+        else A.at(J, K) = std::min(A.at(J, K), lo);  // inside only: cut through to the face (conservative)
+      }
+    }
+  // Clearance: the object grown by a hemisphere; funnel: then by a cone out to the funnel width.
+  const double c = p.clearance_m;
+  Grid Ac = erode(A, base.dy, base.dz, c, [c](double d) { return -std::sqrt(std::max(0.0, c * c - d * d)); });
+  Grid negB(NY, NZ, kInf);
+  for (std::size_t i = 0; i < B.v.size(); ++i) negB.v[i] = -B.v[i];
+  Grid Bc = erode(negB, base.dy, base.dz, c, [c](double d) { return -std::sqrt(std::max(0.0, c * c - d * d)); });
+  const double slope = std::tan(std::clamp(p.funnel_angle_rad, 1e-3, 1.5707));
+  Grid Af = p.funnel_angle_rad >= 1.5707 ? Ac : erode(Ac, base.dy, base.dz, p.funnel_width_m, [slope](double d) { return d * slope; });
+
+  HeightFieldSolid out = base;
+  std::vector<double> depth(base.front.size(), 0.0);
+  for (int k = 0; k < base.nz; ++k)
+    for (int j = 0; j < base.ny; ++j) {
+      const int n = base.index(j, k);
+      if (p.front_cut) depth[n] = std::max(0.0, base.front[n] - Af.at(j + M, k + M));
+      out.back[n] = std::max(base.back[n], -Bc.at(j + M, k + M));
+    }
+  // Smoothing of the cut depth: a box mean, kept only where it cuts deeper (never shallower).
+  if (p.smoothing_m > 0) {
+    const int ry = static_cast<int>(std::floor(p.smoothing_m / base.dy)), rz = static_cast<int>(std::floor(p.smoothing_m / base.dz));
+    std::vector<double> smooth(depth.size(), 0.0);
+    for (int k = 0; k < base.nz; ++k)
+      for (int j = 0; j < base.ny; ++j) {
+        double sum = 0;
+        int cnt = 0;
+        for (int dk = -rz; dk <= rz; ++dk)
+          for (int dj = -ry; dj <= ry; ++dj) {
+            const int jj = std::clamp(j + dj, 0, base.ny - 1), kk = std::clamp(k + dk, 0, base.nz - 1);
+            sum += depth[base.index(jj, kk)];
+            ++cnt;
+          }
+        smooth[base.index(j, k)] = sum / cnt;
+      }
+    for (std::size_t i = 0; i < depth.size(); ++i) depth[i] = std::max(depth[i], smooth[i]);
+  }
+  for (int k = 0; k < base.nz; ++k)
+    for (int j = 0; j < base.ny; ++j) {
+      const int n = base.index(j, k);
+      out.front[n] = base.front[n] - depth[n];
+      const double t0 = base.front[n] - base.back[n];
+      if (base.on_rim(j, k) && t0 == 0) {  // a round finger's rim line: no material to cut
+        out.front[n] = out.back[n] = base.back[n];
+        continue;
+      }
+      if (t0 >= p.min_wall_m) {
+        if (out.front[n] - out.back[n] < p.min_wall_m) {
+          std::ostringstream o;
+          o << "the imprint leaves " << std::max(0.0, out.front[n] - out.back[n]) * 1e3 << " mm of the " << finger_name
+            << " finger at y = " << base.y(j) * 1e3 << " mm, z = " << base.z(k) * 1e3 << " mm; the printable minimum is "
+            << p.min_wall_m * 1e3 << " mm (reduce depth or clearance, or use a thicker base finger)";
+          throw InvalidDesign(o.str());
+        }
+      } else {
+        // Near a round finger's rim the base itself is thinner than the minimum: keep a sliver
+        // (at most 10 µm of overlap with the object there) so the solid stays manifold.
+        out.front[n] = std::max(out.front[n], out.back[n] + std::min(1e-5, t0 / 2));
+      }
+    }
+  return out;
+}
+
+}  // namespace ff::ifm

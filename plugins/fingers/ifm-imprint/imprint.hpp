@@ -1,0 +1,52 @@
+// The imprint of an object into one finger (IFM). A parallel finger only moves along its
+// closing axis x_F, so for the finger never to touch the object while it closes from open to
+// the imprint pose, it must keep out of the object swept along x_F over that travel. Column
+// by column (a layered depth image of the object seen along x_F, one column per height-field
+// node) this is exact at the node spacing, and it handles internal grasps by itself: material
+// behind a finger that sits inside the part is cut only where the travel would reach it.
+//
+// The raw cut is then made tolerant of pose error by growing the object's front surface A
+// (the near end of the swept columns): a clearance (A eroded by a hemisphere of that radius),
+// a guiding funnel (A eroded by a cone of the funnel angle out to the funnel width), and
+// smoothing of the cut depth. Each step only ever removes finger material, so the object at
+// the imprint pose never intersects the finger.
+#pragma once
+#include <string>
+
+#include "fingerforge/depth_image.hpp"
+#include "height_field_solid.hpp"
+
+namespace ff::ifm {
+
+struct ImprintParams {
+  double depth_m = 0.001;      ///< how far the finger closes past first contact
+  double clearance_m = 0.0002;
+  double funnel_angle_rad = 0.785398;  ///< funnel wall from the face plane; π/2: no funnel
+  double funnel_width_m = 0.001;
+  double smoothing_m = 0;      ///< radius of the box filter on the cut depth
+  bool front_cut = true;       ///< false: this finger keeps its face (only the sweep's back cut)
+  double min_wall_m = 0.001;
+};
+
+/// The object seen from one finger: the depth image of the object in the finger's frame at the
+/// open gripper (x_F as the viewing axis), over the finger's nodes plus a margin of `margin`
+/// nodes on each side (so that the clearance and the funnel see object just beyond the rim).
+struct ObjectColumns {
+  DepthImage image;  ///< image x = y_F, image y = z_F, depth = x_F
+  int margin = 0;
+  const std::vector<std::pair<double, double>>& at(int j, int k) const { return image.at(j + margin, k + margin); }
+};
+
+ObjectColumns object_columns(const TriMesh& object_in_open_finger_frame, const HeightFieldSolid& base, int margin);
+
+/// Travel from open to first contact of the base shape's front with the object (m); +inf when
+/// no column of the footprint meets the object in front of the finger.
+double first_contact(const ObjectColumns& cols, const HeightFieldSolid& base);
+
+/// The finger after the imprint. `shift_m` moves the object along +x_F first (to centre it
+/// between coupled fingers); `travel_m` is the distance from open to the imprint pose.
+/// Throws InvalidDesign when a wall thinner than min_wall would remain.
+HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols, double shift_m, double travel_m,
+                         const ImprintParams& p, const std::string& finger_name);
+
+}  // namespace ff::ifm

@@ -1,0 +1,55 @@
+// pfo-openscad: Parametrized Finger Optimization with the scenario's OpenSCAD script.
+//
+// The script draws one finger in its finger frame (mm): inner face at x = 0, body at x < 0,
+// tip at z = 0, extending to z = −length. It is rendered twice, with `-D finger="left"` and
+// `-D finger="right"`, plus `-D name=value` for every parameter declared under
+// fingers.pfo.parameters in the scenario (name_mm / name_deg keys; see docs/plugins.md).
+// Renders are cached by a hash of script text, definitions and OpenSCAD version.
+#include "fingerforge/error.hpp"
+#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/scad.hpp"
+
+namespace {
+
+class PfoOpenscad final : public ff::FingerGenerator {
+ public:
+  std::vector<ff::ParamSpec> parameters(const ff::Scenario& s) const override {
+    if (!s.fingers.pfo)
+      throw ff::InputError(s.file.string() + ": fingers.pfo: the pfo-openscad method needs a fingers.pfo section (script, parameters)");
+    return s.fingers.pfo->params;
+  }
+
+  ff::FingerPair generate(const ff::FingerRequest& req) const override {
+    const ff::PfoSpec& pfo = *req.scenario->fingers.pfo;
+    ff::FingerPair pair;
+    for (ff::Side side : {ff::Side::Left, ff::Side::Right}) {
+      std::map<std::string, std::string> defines;
+      for (const auto& [k, v] : req.values) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "%.17g", v);
+        defines[k] = buf;
+      }
+      defines["finger"] = ff::scad_string(ff::to_string(side));
+      ff::TriMesh mesh;
+      try {
+        mesh = ff::read_mesh(ff::render_scad_expr(pfo.script, defines, pfo.timeout_s)).mesh;
+      } catch (const ff::InputError& e) {
+        throw ff::InvalidDesign(pfo.script.string() + " (" + ff::to_string(side) + " finger) gave no valid mesh: " + e.what());
+      } catch (const ff::RuntimeError& e) {
+        throw ff::InvalidDesign(std::string(ff::to_string(side)) + " finger: " + e.what());
+      }
+      if (mesh.empty()) throw ff::InvalidDesign(pfo.script.string() + ": the " + ff::to_string(side) + " finger is empty");
+      (side == ff::Side::Left ? pair.left : pair.right) = std::move(mesh);
+    }
+    return pair;
+  }
+};
+
+const char* const kCaps[] = {"openscad", "script-parameters", nullptr};
+
+}  // namespace
+
+FINGERFORGE_PLUGIN(FF_PLUGIN_FINGERS, "pfo-openscad", "0.1.0",
+                   "PFO: the scenario's parametrized OpenSCAD finger script, rendered headless", PfoOpenscad, kCaps)
