@@ -34,6 +34,8 @@ fingers:
       cutangle_deg: {start: 45, min: 20, max: 80}
   ifm:
     cell_mm: 0.5
+    parameters:                   # each finger touches after 7.5 of its 10 mm travel: depth <= 2.5
+      depth_mm: {start: 1, min: 0, max: 2}
 # TCP in the middle of the beaded wall (x = 2.5 mm), 22 mm up; approach from above (z_T = −z_O),
 # closing axis x_T = −x_O so that the left (round) finger is inside the U.
 grasp:

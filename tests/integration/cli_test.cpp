@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 
 #include "test_support.hpp"
@@ -37,7 +39,7 @@ std::string scen(const std::string& name) { return ff::test::scenario(name).stri
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"", "plugins", "mesh", "validate", "simulate"}) {
+  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers"}) {
     const CliRun r = run(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -190,4 +192,71 @@ TEST(Cli, SimulateBadOffsetAndUnknownEngine) {
   const CliRun s = run("simulate --engine-set bogus=1 " + scen("cube"));
   EXPECT_EQ(s.code, 2);
   EXPECT_NE(s.err.find("bogus"), std::string::npos) << s.err;
+}
+
+TEST(Cli, FingersWritesPrintableStlAndJsonForBothMethods) {
+  for (const char* method : {"pfo", "ifm"}) {
+    ff::test::TempDir dir;
+    const CliRun r = run("fingers " + scen("bracket") + " --method " + method + " -o " + dir.path().string() + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["method"], std::string(method) == "pfo" ? "pfo-openscad" : "ifm-imprint");
+    for (const char* side : {"left", "right"}) {
+      const auto& f = j["fingers"][side];
+      EXPECT_TRUE(f["closed"].get<bool>());
+      EXPECT_EQ(f["self_intersections"], 0);
+      EXPECT_GT(f["volume_mm3"].get<double>(), 1000);
+      EXPECT_GE(f["min_wall_mm"].get<double>(), 1.0);
+      const auto stl = dir / (std::string(side) + ".stl");
+      ASSERT_TRUE(std::filesystem::exists(stl));
+      // the project's own reader and checker
+      const CliRun m = run("mesh " + stl.string() + " --solid --json");
+      EXPECT_EQ(m.code, 0) << m.err;
+      // an independent STL checker, where installed
+      if (std::system("command -v admesh >/dev/null 2>&1") == 0) {
+        const std::string cmd = "admesh " + stl.string() + " 2>&1";
+        FILE* p = popen(cmd.c_str(), "r");
+        std::string out;
+        std::array<char, 4096> buf{};
+        std::size_t n;
+        while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
+        pclose(p);
+        auto field = [&](const std::string& key) {
+          const auto at = out.find(key);
+          return at == std::string::npos ? -1 : std::atoi(out.c_str() + out.find(':', at) + 1);
+        };
+        EXPECT_EQ(field("Number of parts"), 1) << out;
+        EXPECT_EQ(field("Degenerate facets"), 0) << out;
+        EXPECT_EQ(field("Edges fixed"), 0) << out;
+        EXPECT_EQ(field("Facets removed"), 0) << out;
+        EXPECT_EQ(field("Backwards edges"), 0) << out;
+        EXPECT_EQ(field("Normals fixed"), 0) << out;
+      }
+    }
+    EXPECT_TRUE(std::filesystem::exists(dir / "fingers.json"));
+  }
+}
+
+TEST(Cli, FingersRefusesBadParametersWithoutWritingAnything) {
+  ff::test::TempDir dir;
+  const auto out = dir / "out";
+  CliRun r = run("fingers " + scen("bracket") + " --method ifm --param depth=7 -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("outside its bounds"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "left.stl"));
+  r = run("fingers " + scen("bracket") + " --method ifm --param detph=1 -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("depth [mm]"), std::string::npos) << r.err;
+  r = run("fingers " + scen("bracket") + " --method nosuch -o " + out.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("ifm-imprint"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "left.stl"));
+}
+
+TEST(Cli, SimulateWithGeneratedFingers) {
+  for (const char* method : {"pfo", "ifm"}) {
+    const CliRun r = run("simulate " + scen("bracket") + " --method " + method + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["outcome"], "success") << method;
+  }
 }

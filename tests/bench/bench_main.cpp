@@ -1,0 +1,136 @@
+// fingerforge-bench: the benchmark table of tests/bench/run. Figures are measured side by side
+// in one process and reported as ratios where a target is a ratio; nothing here is a pass/fail
+// test (machines are shared and noisy), the table is what docs/performance.md quotes.
+//
+//   fingerforge-bench grasps   wall ms per grasp and steps per second, nominal grasps of every
+//                              scenario and every engine, base and generated fingers
+//   fingerforge-bench ifm      IFM generation time against object mesh size (1k … 100k triangles)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "fingerforge/finger_design.hpp"
+#include "fingerforge/grasp.hpp"
+#include "fingerforge/meshes.hpp"
+#include "fingerforge/registry.hpp"
+
+using namespace ff;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+double p90(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.9 * v.size())) - 1)];
+}
+
+std::filesystem::path scenario_file(const std::string& name) {
+  return std::filesystem::path(FF_SOURCE_DIR) / "scenarios" / name / "scenario.yaml";
+}
+
+int bench_grasps(int repeats) {
+  std::printf("%-10s %-7s %-6s %8s %10s %10s %12s %8s\n", "scenario", "fingers", "engine", "grasps", "median_ms", "p90_ms",
+              "steps_per_s", "outcome");
+  for (const char* name : {"cube", "peg", "stlbox", "bracket", "heatshield"}) {
+    const Scenario s = load_scenario(scenario_file(name));
+    const TriMesh object = load_solid(s.object.mesh, "object");
+    for (const std::string method : {"base", "ifm"}) {
+      FingerPair fingers = base_fingers(s);
+      if (method != "base") {
+        const FingerMethod m = load_finger_method(Registry::global(), s, method);
+        fingers = generate_fingers(m, s, object, {}).pair;
+      }
+      const auto model = std::make_shared<const GraspModel>(compile_model(s, fingers, &object));
+      for (const std::string& engine_name : Registry::global().names(PluginKind::Engine)) {
+        const auto engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
+        const GraspSimulator sim(*engine, model, engine_name == s.engine.name ? s.engine.settings : std::map<std::string, std::string>{});
+        sim.nominal_record();  // settle and nominal once, as every batch does
+        std::vector<double> wall;
+        long steps = 0;
+        double total_ms = 0;
+        std::string outcome;
+        for (int i = 0; i < repeats; ++i) {
+          const GraspRecord r = sim.run(s.X_OT_nominal);
+          wall.push_back(r.wall_ms);
+          steps += r.steps;
+          total_ms += r.wall_ms;
+          outcome = to_string(r.outcome);
+        }
+        std::printf("%-10s %-7s %-6s %8d %10.1f %10.1f %12.0f %8s\n", name, method.c_str(), engine_name.c_str(), repeats,
+                    median(wall), p90(wall), steps / (total_ms / 1e3), outcome.c_str());
+      }
+    }
+  }
+  return 0;
+}
+
+// A closed UV sphere of radius r with about `triangles` triangles.
+TriMesh sphere(double r, int triangles) {
+  const int n = std::max(4, static_cast<int>(std::sqrt(triangles / 2.0)));
+  TriMesh m;
+  m.vertices.emplace_back(0, 0, -r);
+  for (int i = 1; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double th = std::numbers::pi * i / n, ph = 2 * std::numbers::pi * j / n;
+      m.vertices.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), -r * std::cos(th));
+    }
+  m.vertices.emplace_back(0, 0, r);
+  auto v = [&](int i, int j) { return 1 + (i - 1) * n + (j % n); };
+  const int top = static_cast<int>(m.vertices.size()) - 1;
+  for (int j = 0; j < n; ++j) m.triangles.push_back({0, v(1, j + 1), v(1, j)});
+  for (int i = 1; i + 1 < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      m.triangles.push_back({v(i, j), v(i, j + 1), v(i + 1, j + 1)});
+      m.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i + 1, j)});
+    }
+  for (int j = 0; j < n; ++j) m.triangles.push_back({top, v(n - 1, j), v(n - 1, j + 1)});
+  if (signed_volume(m) < 0) flip(m);
+  return m;
+}
+
+int bench_ifm(int repeats) {
+  // The cube scenario's fingers and grasp with a 30 mm sphere standing in for the cube.
+  Scenario s = load_scenario(scenario_file("cube"));
+  const FingerMethod m = load_finger_method(Registry::global(), s, "ifm");
+  std::printf("%-12s %10s %10s\n", "triangles", "median_ms", "p90_ms");
+  for (int tris : {1000, 10000, 100000}) {
+    TriMesh obj = sphere(0.015, tris);
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(0, 0, 0.015);
+    transform(obj, X);
+    std::vector<double> wall;
+    for (int i = 0; i < repeats; ++i) {
+      const auto t0 = Clock::now();
+      const GeneratedFingers g = generate_fingers(m, s, obj, {});
+      wall.push_back(ms_since(t0));
+    }
+    std::printf("%-12zu %10.1f %10.1f\n", obj.triangle_count(), median(wall), p90(wall));
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "all";
+  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+  try {
+    if (what == "grasps" || what == "all") bench_grasps(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "ifm" || what == "all") bench_ifm(repeats);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fingerforge-bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
