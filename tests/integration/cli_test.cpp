@@ -39,7 +39,7 @@ std::string scen(const std::string& name) { return ff::test::scenario(name).stri
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers"}) {
+  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers", "scene"}) {
     const CliRun r = run(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -259,4 +259,15 @@ TEST(Cli, SimulateWithGeneratedFingers) {
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["outcome"], "success") << method;
   }
+}
+
+TEST(Cli, SceneWritesTheNominalGraspAsStlAndPicture) {
+  ff::test::TempDir dir;
+  const bool can_render = std::system("command -v xvfb-run >/dev/null 2>&1 && command -v openscad >/dev/null 2>&1") == 0;
+  const CliRun r = run("scene " + scen("cube") + " -o " + (dir / "scene").string() +
+                       (can_render ? " --png " + (dir / "cube.png").string() : ""));
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"object.stl", "fixture.stl", "left.stl", "right.stl", "gripper.stl", "scene.scad"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "scene" / f)) << f;
+  if (can_render) EXPECT_GT(std::filesystem::file_size(dir / "cube.png"), 1000u);
 }
