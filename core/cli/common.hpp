@@ -43,5 +43,6 @@ Command add_validate_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
 Command add_fingers_command(CLI::App& app);
 Command add_scene_command(CLI::App& app);
+Command add_evaluate_command(CLI::App& app);
 
 }  // namespace ff::cli

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
       ff::cli::add_validate_command(app),
       ff::cli::add_fingers_command(app),
       ff::cli::add_scene_command(app),
+      ff::cli::add_evaluate_command(app),
       ff::cli::add_simulate_command(app),
   };
   try {

@@ -59,7 +59,7 @@ Pose offset_pose(const Vec3& p, const Vec3& w) {
 namespace {
 
 // Body ids in every world the protocol builds.
-constexpr int kFixture = 0, kObject = 1, kBase = 2, kLeft = 3, kRight = 4;
+constexpr int kFixture = 0, kObject = kObjectBody, kBase = 2, kLeft = 3, kRight = 4;
 
 BodyDesc static_body(const std::string& name, BodyRole role, const Pose& X, std::shared_ptr<const CollisionGeometry> g) {
   BodyDesc b;
@@ -218,6 +218,7 @@ Pose GraspSimulator::settled_object_pose() const {
 const GraspRecord& GraspSimulator::nominal_record() const {
   std::call_once(nominal_once_, [this] {
     nominal_ = simulate(model_->scenario.X_OT_nominal, std::nullopt, {});
+    nominal_once_done_ = true;
     if (nominal_.held()) {
       expected_ = nominal_.X_TO_final;
       nominal_.outcome = Outcome::Success;  // by definition: it is the reference
@@ -401,6 +402,7 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     const Pose X_WO = w->body_state(kObject).X_WB;
     const Pose X_WT = w->body_state(kBase).X_WB * m.X_TG.inverse();
     rec.X_TO_final = X_WT.inverse() * X_WO;
+    rec.X_WO_final = X_WO;
     const double slip = (rec.X_TO_final * p_OQ).norm();
     bool on_fixture = false;
     for (const Contact& c : w->contacts()) {
@@ -417,7 +419,9 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       else os << "the object slipped " << slip * 1e3 << " mm in the fingers (limit " << P.drop_distance_m * 1e3 << " mm)";
       return finish(Outcome::Failure, os.str());
     }
-    if (!expected) return finish(Outcome::Success, "");
+    // No expected pose: this is the nominal grasp itself (classified by nominal_record), or the
+    // nominal grasp failed and no grasp can be called aligned.
+    if (!expected) return finish(Outcome::Misaligned, nominal_once_done_ ? "no expected pose: the nominal grasp fails" : "");
     const PoseDistance dist = pose_distance(*expected, rec.X_TO_final);
     rec.error_mm = dist.linear_m * units::kMToMm;
     rec.error_deg = dist.angular_rad * units::kRadToDeg;

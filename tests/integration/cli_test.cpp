@@ -269,5 +269,7 @@ TEST(Cli, SceneWritesTheNominalGraspAsStlAndPicture) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"object.stl", "fixture.stl", "left.stl", "right.stl", "gripper.stl", "scene.scad"})
     EXPECT_TRUE(std::filesystem::exists(dir / "scene" / f)) << f;
-  if (can_render) EXPECT_GT(std::filesystem::file_size(dir / "cube.png"), 1000u);
+  if (can_render) {
+    EXPECT_GT(std::filesystem::file_size(dir / "cube.png"), 1000u);
+  }
 }

@@ -29,11 +29,15 @@ inline constexpr const char* kDropped = "dropped";
 inline constexpr const char* kSimulation = "simulation";
 }  // namespace reason
 
+/// Body ids in every world the protocol builds (and in contacts and trajectories).
+inline constexpr int kFixtureBody = 0, kObjectBody = 1, kBaseBody = 2, kLeftFingerBody = 3, kRightFingerBody = 4;
+
 struct GraspRecord {
   Outcome outcome = Outcome::Failure;
   std::string reason;                ///< sub-reason for failures (and detail after ": ")
   Pose X_OT_grasp = Pose::Identity();  ///< the grasp that was simulated
   Pose X_TO_final = Pose::Identity();  ///< object in the TCP frame after the hold
+  Pose X_WO_final = Pose::Identity();  ///< object in the world after the hold (frame of contacts_at_hold)
   double error_mm = 0, error_deg = 0;  ///< against the expected pose (held grasps)
   std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the last step
   double sim_time_s = 0, wall_ms = 0;
@@ -99,6 +103,7 @@ class GraspSimulator {
   mutable Pose X_WO_settled_ = Pose::Identity();
   mutable GraspRecord nominal_;
   mutable std::optional<Pose> expected_;
+  mutable bool nominal_once_done_ = false;  ///< set inside the call_once, read after it
 };
 
 /// A grasp offset in the TCP frame: translation (m) and rotation vector (rad), composed on

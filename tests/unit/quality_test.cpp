@@ -1,0 +1,197 @@
+// Each quality index against hand-computed cases (QUALITY-INDICES.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "fingerforge/fingers.hpp"
+#include "fingerforge/grasp_sets.hpp"
+#include "fingerforge/quality.hpp"
+
+using namespace ff;
+
+namespace {
+
+GraspRecord record(Outcome o, const std::string& reason = "") {
+  GraspRecord r;
+  r.outcome = o;
+  r.reason = reason;
+  return r;
+}
+
+// The support function of the primitive wrenches, minimized over many directions: an upper
+// bound of ε that converges to it — a direct computation independent of Qhull.
+double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
+  std::vector<Eigen::Matrix<double, 6, 1>> w;
+  for (const auto& c : contacts) {
+    const Vec3 n = c.n.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    for (int k = 0; k < edges; ++k) {
+      const double a = 2 * std::numbers::pi * k / edges;
+      const Vec3 f = n + mu * (std::cos(a) * t1 + std::sin(a) * t2);
+      Eigen::Matrix<double, 6, 1> v;
+      v << f, c.p_m.cross(f) / r;
+      w.push_back(v);
+    }
+  }
+  auto h = [&](const Eigen::Matrix<double, 6, 1>& u) {
+    double m = -1e9;
+    for (const auto& v : w) m = std::max(m, u.dot(v));
+    return m;
+  };
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> g;
+  auto random_unit = [&] {
+    Eigen::Matrix<double, 6, 1> u;
+    for (int k = 0; k < 6; ++k) u[k] = g(rng);
+    return Eigen::Matrix<double, 6, 1>(u.normalized());
+  };
+  // Coarse: many random directions; fine: random-step descent on the sphere from the best
+  // few, the step halving when no trial improves.
+  std::vector<std::pair<double, Eigen::Matrix<double, 6, 1>>> seeds;
+  for (int i = 0; i < 20000; ++i) {
+    const auto u = random_unit();
+    seeds.push_back({h(u), u});
+  }
+  std::sort(seeds.begin(), seeds.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  double best = 1e9;
+  for (int s = 0; s < 20; ++s) {
+    Eigen::Matrix<double, 6, 1> u = seeds[s].second;
+    double hu = seeds[s].first;
+    for (double step = 0.2; step > 1e-7;) {
+      bool improved = false;
+      for (int t = 0; t < 200 && !improved; ++t) {
+        const Eigen::Matrix<double, 6, 1> v = (u + step * random_unit()).normalized();
+        const double hv = h(v);
+        if (hv < hu) {
+          u = v;
+          hu = hv;
+          improved = true;
+        }
+      }
+      if (!improved) step /= 2;
+    }
+    best = std::min(best, hu);
+  }
+  return std::max(0.0, best);
+}
+
+// Four contacts on each of two opposite faces (x = ±a) of a box, pushing inwards.
+std::vector<WrenchContact> box_pinch(double a, double s) {
+  std::vector<WrenchContact> c;
+  for (double sx : {-1.0, 1.0})
+    for (double y : {-s, s})
+      for (double z : {-s, s}) c.push_back({Vec3(sx * a, y, z), Vec3(-sx, 0, 0)});
+  return c;
+}
+
+}  // namespace
+
+TEST(QualityS, HeldOverValidGrasps) {
+  std::vector<GraspRecord> r{record(Outcome::Success), record(Outcome::Misaligned), record(Outcome::Failure, "dropped: x"),
+                             record(Outcome::Failure, "simulation: NaN")};
+  const OutcomeCounts c = count_outcomes(r);
+  EXPECT_EQ(c.held(), 2);
+  EXPECT_EQ(c.simulation, 1);
+  EXPECT_DOUBLE_EQ(held_fraction(c, 0), 2.0 / 3.0);  // the simulation failure is not counted
+  EXPECT_DOUBLE_EQ(held_fraction(count_outcomes({}), 1.0), 1.0);
+}
+
+TEST(QualityQ, WeightedGeometricMean) {
+  std::map<std::string, double> q{{"S", 0.5}, {"A", 0.8}, {"W", 0.1}, {"C", 0.0}};
+  const std::map<std::string, double> w{{"S", 1}, {"A", 1}, {"W", 0.1}, {"C", 0}};
+  const double expected = std::pow(std::pow(0.5, 1) * std::pow(0.8, 1) * std::pow(0.1, 0.1), 1 / 2.1);
+  EXPECT_NEAR(objective(q, w), expected, 1e-12);  // C has weight 0: it drops out despite being 0
+  q["A"] = 0;
+  EXPECT_EQ(objective(q, w), 0.0);
+}
+
+TEST(QualityC, GreedyFilterOnAHandMadeList) {
+  const Pose X0 = Pose::Identity();
+  auto at = [](double x_mm, double rz_deg) {
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(x_mm * 1e-3, 0, 0);
+    X.linear() = Eigen::AngleAxisd(rz_deg * std::numbers::pi / 180, Vec3::UnitZ()).toRotationMatrix();
+    return X;
+  };
+  // 0 and 0.5 mm are neighbours; 3 mm is distinct; 0 mm turned by 40° about the approach is distinct.
+  const std::vector<Pose> g{X0, at(0.5, 0), at(3, 0), at(0, 40)};
+  const CoverageRadii r;
+  EXPECT_EQ(distinct_grasps(g, r), 3);
+  EXPECT_DOUBLE_EQ(coverage(g, {true, false, false, true}, r), 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(coverage(g, {false, true, true, true}, r), 1.0);  // each list is filtered on its own
+}
+
+TEST(QualityA, IdenticalPosesAlignPerfectlyAndKeptPerturbationDoesNot) {
+  PerturbationSpec p;
+  p.position_m = 0.003;
+  p.angle_rad = 8 * std::numbers::pi / 180;
+  const Pose X_exp = Pose::Identity();
+  EXPECT_NEAR(alignment(std::vector<Pose>(50, X_exp), X_exp, p).A, 1.0, 1e-12);
+  // the object keeps the perturbation: its pose in the TCP frame spreads as the grasps did
+  std::vector<Pose> kept;
+  for (const auto& g : perturbed_grasps(X_exp, {2000, p.position_m, p.angle_rad, "uniform"}, 11)) kept.push_back(g.X_OT.inverse());
+  const Alignment a = alignment(kept, X_exp, p);
+  EXPECT_LT(a.A, 0.06);
+  EXPECT_NEAR(a.spread_mm, 2 * 3 / std::sqrt(12.0), 0.15);
+}
+
+TEST(QualityW, NoForceClosureIsZero) {
+  EXPECT_EQ(ferrari_canny({}, 0.4, 0.02), 0.0);
+  EXPECT_EQ(ferrari_canny({{Vec3(0.01, 0, 0), Vec3(-1, 0, 0)}}, 0.4, 0.02), 0.0);  // one contact
+  // all contacts push the same way: the origin is outside the hull
+  std::vector<WrenchContact> one_side;
+  for (const auto& c : box_pinch(0.01, 0.005))
+    if (c.n.x() < 0) one_side.push_back(c);
+  EXPECT_EQ(ferrari_canny(one_side, 0.4, 0.02), 0.0);
+  // frictionless opposite contacts cannot resist sideways forces
+  EXPECT_EQ(ferrari_canny(box_pinch(0.01, 0.005), 0.0, 0.02), 0.0);
+}
+
+TEST(QualityW, SymmetricPinchMatchesDirectComputation) {
+  for (double mu : {0.4, 0.8}) {
+    const auto c = box_pinch(0.01, 0.005);
+    const double eps = ferrari_canny(c, mu, 0.02);
+    const double direct = epsilon_by_directions(c, mu, 0.02, 8);
+    EXPECT_GT(eps, 0.0);
+    EXPECT_LE(eps, direct + 1e-9) << mu;     // sampling bounds ε from above
+    EXPECT_GT(eps, 0.99 * direct) << mu;     // and converges to it
+  }
+  // more friction, a larger ball
+  EXPECT_GT(ferrari_canny(box_pinch(0.01, 0.005), 0.8, 0.02), ferrari_canny(box_pinch(0.01, 0.005), 0.4, 0.02));
+}
+
+TEST(QualityT, BlockMatchesClosedFormAndRoundMatchesPiD3) {
+  FingerShape block;
+  block.thickness_m = 0.010;  // h, along the force
+  block.width_m = 0.020;      // b
+  block.length_m = 0.050;
+  const TriMesh b = finger_shape_mesh(block);
+  const Section s = section_at(b, -0.030);
+  EXPECT_NEAR(s.I_m4, 0.020 * std::pow(0.010, 3) / 12, 1e-15);
+  EXPECT_NEAR(s.c_m, 0.005, 1e-12);
+  const double F = 50, zc = -0.010;
+  const Stress st = finger_stress(b, F, zc);
+  const double M = F * (zc - (-0.050));
+  EXPECT_NEAR(st.max_Pa, 6 * M / (0.020 * 0.010 * 0.010), 1e-3 * st.max_Pa);
+  EXPECT_NEAR(st.at_z_m, -0.050, 1e-6);  // at the mount
+
+  FingerShape round;
+  round.kind = FingerShape::Kind::Round;
+  round.thickness_m = round.width_m = 0.010;
+  round.length_m = 0.050;
+  const Stress sr = finger_stress(finger_shape_mesh(round), F, zc);
+  EXPECT_NEAR(sr.max_Pa, 32 * M / (std::numbers::pi * std::pow(0.010, 3)), 0.01 * sr.max_Pa);  // 64-gon
+}
+
+TEST(QualityV, VolumeOfExactSolids) {
+  FingerShape block;
+  block.thickness_m = 0.010;
+  block.width_m = 0.020;
+  block.length_m = 0.050;
+  EXPECT_NEAR(signed_volume(finger_shape_mesh(block)), 1e-5, 1e-12);
+  // V = 1 − (vl + vr)/V_limit for two such blocks and the default 200 cm³
+  const double V = std::max(0.0, 1 - 2e-5 / 200e-6);
+  EXPECT_NEAR(V, 0.9, 1e-12);
+}
