@@ -20,12 +20,15 @@ ff_test_plugin(test-plugin-duplicate plugins/good.cpp)
 set(FF_TEST_DEFS
   FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}" FF_TEST_PLUGIN_DIR="${FF_TEST_PLUGIN_DIR}")
 
+# Test suites whose name ends in "Slow" get the label `slow` instead (the README's test
+# command skips them; run them with ctest -L slow).
 function(ff_test name label)
   add_executable(${name} ${ARGN} support/test_support.cpp)
   target_link_libraries(${name} PRIVATE fingerforge GTest::gtest_main TBB::tbb nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE ${FF_TEST_DEFS})
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "-*Slow.*" PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "*Slow.*" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 endfunction()
 
 ff_test(unit_tests unit

@@ -44,5 +44,6 @@ Command add_simulate_command(CLI::App& app);
 Command add_fingers_command(CLI::App& app);
 Command add_scene_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
+Command add_align_command(CLI::App& app);
 
 }  // namespace ff::cli

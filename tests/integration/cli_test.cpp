@@ -5,7 +5,10 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "test_support.hpp"
@@ -273,3 +276,50 @@ TEST(Cli, SceneWritesTheNominalGraspAsStlAndPicture) {
     EXPECT_GT(std::filesystem::file_size(dir / "cube.png"), 1000u);
   }
 }
+
+namespace {
+std::string read(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+int lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
+
+// align on a scenario: rows, per-axis rates summing to 100 %, an SVG that renders, and the
+// same CSV for 1 and 2 threads.
+void check_align(const std::string& scenario, const std::string& extra, int expected_rows) {
+  ff::test::TempDir dir;
+  const auto a = dir / "a", b = dir / "b";
+  CliRun r = run("align " + scen(scenario) + " " + extra + " --threads 1 -o " + a.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("align " + scen(scenario) + " " + extra + " --threads 2 -o " + b.string() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string csv = read(a / "grasps.csv");
+  EXPECT_EQ(lines(csv), expected_rows + 1);  // header
+  EXPECT_EQ(csv, read(b / "grasps.csv"));
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["grasps"], expected_rows);
+  for (const auto& [axis, rates] : j["per_axis"].items())
+    EXPECT_NEAR(rates["success_pct"].get<double>() + rates["misaligned_pct"].get<double>() + rates["failure_pct"].get<double>(),
+                100.0, 1e-9)
+        << axis;
+  const std::string svg = read(a / "alignment.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("</svg>"), std::string::npos);
+  if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(std::filesystem::exists(a / "alignment.png"));
+  }
+  EXPECT_NE(read(a / "table.md").find("| total |"), std::string::npos);
+}
+}  // namespace
+
+TEST(Cli, AlignCubeSweepsAreThreadIndependent) { check_align("cube", "--method ifm", 10); }
+TEST(Cli, AlignBracketEveryFortiethSample) { check_align("bracket", "--method pfo --every 40", 35); }
+TEST(Cli, AlignRefusesUnknownAxis) {
+  const CliRun r = run("align " + scen("cube") + " --axes x,q -o /tmp/ff-never-written");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no sweep along 'q'"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/ff-never-written"));
+}
+// The paper's full sweeps with the PFO start values: 1246 and 1526 grasps (minutes: slow).
+TEST(CliSlow, AlignBracketFullSweeps) { check_align("bracket", "--method pfo", 1246); }
+TEST(CliSlow, AlignHeatshieldFullSweeps) { check_align("heatshield", "--method pfo", 1526); }
