@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # fingerforge set-up and the two jobs of the README's quick start:
-#   bash setup.sh main   install, build, design fingers for the bracket scenario
+#   bash setup.sh main   install, build, design IFM fingers for the bracket scenario
 #   bash setup.sh test   install, build, run the test suite (all but the `slow` label)
 # Idempotent: packages already installed are not installed again, an up-to-date build is not
 # rebuilt. Needs root (or sudo) for apt-get on a fresh Debian 12 machine.
@@ -36,10 +36,13 @@ cmake --build build -j2
 
 case "$job" in
   main)
-    # The main job: the most complete pipeline that exists so far (see README).
+    # The main job: design IFM fingers for the paper's bracket on the default engine (ODE), with
+    # a budget that finishes in a few minutes on 2 cores. The fingers and the report land in
+    # results/bracket-ifm/ (left.stl, right.stl, design.json, journal.jsonl, convergence.svg,
+    # alignment/). A killed run continues with: build/fingerforge design --resume results/bracket-ifm
     build/fingerforge validate scenarios/bracket/scenario.yaml
-    build/fingerforge simulate scenarios/bracket/scenario.yaml
-    build/fingerforge simulate scenarios/bracket/scenario.yaml --perturb 100
+    build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --budget 30 --grasps 50 \
+      --align-every 4 -o results/bracket-ifm
     ;;
   test)
     cd build && ctest -LE slow -j2 --output-on-failure

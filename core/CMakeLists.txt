@@ -17,6 +17,7 @@ add_library(fingerforge SHARED
   src/printability.cpp
   src/finger_design.cpp
   src/evaluation.cpp
+  src/design.cpp
   src/quality/outcomes.cpp
   src/quality/coverage.cpp
   src/quality/alignment.cpp
@@ -28,14 +29,14 @@ target_include_directories(fingerforge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(fingerforge
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp urdfdom::urdfdom_model TBB::tbb qhull_r ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp urdfdom::urdfdom_model TBB::tbb qhull_r nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(fingerforge PRIVATE
   FF_PLUGIN_BUILD_DIR="${FF_PLUGIN_BUILD_DIR}" FF_PLUGIN_INSTALL_DIR="${FF_PLUGIN_INSTALL_DIR}")
 set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 install(TARGETS fingerforge LIBRARY DESTINATION lib)
 install(DIRECTORY include/fingerforge DESTINATION include)
 
-add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp)
+add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp)
 set_target_properties(fingerforge-cli PROPERTIES OUTPUT_NAME fingerforge RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fingerforge-cli PRIVATE fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 install(TARGETS fingerforge-cli RUNTIME DESTINATION bin)

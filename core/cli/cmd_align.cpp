@@ -14,6 +14,7 @@
 #include "report_json.hpp"
 #include "session.hpp"
 #include "svg_plot.hpp"
+#include "align_experiment.hpp"
 
 namespace ff::cli {
 namespace {
@@ -34,6 +35,113 @@ std::string unit_of(const std::string& axis) { return axis.size() == 3 ? "deg" :
 
 }  // namespace
 
+AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir) {
+  std::vector<SweepAxis> sweeps;
+  std::vector<std::string> wanted;
+  std::stringstream ss(axes_csv);
+  for (std::string a; std::getline(ss, a, ',');)
+    if (!a.empty()) wanted.push_back(a);
+  for (const std::string& a : wanted) {
+    bool found = false;
+    for (const SweepAxis& s : session.scenario.sweeps) found |= s.axis == a;
+    if (!found) {
+      std::string known;
+      for (const SweepAxis& s : session.scenario.sweeps) known += " " + s.axis;
+      throw InputError("--axes: the scenario has no sweep along '" + a + "'; its sweeps:" + known);
+    }
+  }
+  for (const SweepAxis& s : session.scenario.sweeps)
+    if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.axis) != wanted.end()) sweeps.push_back(s);
+  if (sweeps.empty()) throw InputError(session.scenario.file.string() + ": experiments.sweeps: the scenario defines no sweeps");
+  std::vector<GraspSample> samples;
+  for (const GraspSample& g : sweep_grasps(session.scenario.X_OT_nominal, sweeps)) samples.push_back(g);
+  if (every > 1) {
+    std::vector<GraspSample> kept;
+    std::map<std::string, int> index;
+    for (const GraspSample& g : samples)
+      if (index[g.axis]++ % every == 0) kept.push_back(g);
+    samples = kept;
+  }
+  std::vector<Pose> grasps;
+  for (const GraspSample& g : samples) grasps.push_back(g.X_OT);
+  Progress progress("align " + session.scenario.name, grasps.size());
+  session.simulator->nominal_record();
+  const auto records = session.simulator->run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
+  progress.finish();
+
+  // grasps.csv, and the rates per axis, per group and in total
+  std::ostringstream csv;
+  csv << "axis,offset,unit,outcome,reason,pose_error_mm,pose_error_deg\n";
+  std::map<std::string, Rates> per_axis;
+  Rates position, angle, total;
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const GraspRecord& r = records[i];
+    std::string reason = r.outcome == Outcome::Failure ? r.reason_class() : "";
+    char line[256];
+    std::snprintf(line, sizeof line, "%s,%.6g,%s,%s,%s,%.6g,%.6g\n", samples[i].axis.c_str(), samples[i].offset,
+                  unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
+    csv << line;
+    per_axis[samples[i].axis].add(r.outcome);
+    (samples[i].axis.size() == 3 ? angle : position).add(r.outcome);
+    total.add(r.outcome);
+  }
+  nlohmann::json axes_json = nlohmann::json::object();
+  for (const auto& [a, r] : per_axis) axes_json[a] = r.json();
+  nlohmann::json summary{{"scenario", session.scenario.name},
+                         {"fingers", {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}}},
+                         {"engine", session.engine_name},
+                         {"every", every},
+                         {"grasps", records.size()},
+                         {"nominal", to_string(session.simulator->nominal_record().outcome)},
+                         {"per_axis", axes_json},
+                         {"position_offsets", position.json()},
+                         {"angle_offsets", angle.json()},
+                         {"total", total.json()}};
+  std::ostringstream table;
+  table << "| " << session.scenario.name << " (" << session.model->fingers.method << ", " << session.engine_name
+        << ") | grasps | success % | misaligned % | failure % |\n|---|---|---|---|---|\n";
+  auto row = [&](const std::string& name, const Rates& r) {
+    char b[200];
+    std::snprintf(b, sizeof b, "| %s | %d | %.1f | %.1f | %.1f |\n", name.c_str(), r.n, r.n ? 100.0 * r.s / r.n : 0.0,
+                  r.n ? 100.0 * r.m / r.n : 0.0, r.n ? 100.0 * r.f / r.n : 0.0);
+    table << b;
+  };
+  for (const auto& [a, r] : per_axis) row(a + " (" + unit_of(a) + ")", r);
+  row("position offsets", position);
+  row("angle offsets", angle);
+  row("total", total);
+
+  // Figures 7/10: rates against offset, a centred moving window of ±5 samples
+  std::vector<Panel> panels;
+  for (const SweepAxis& sw : sweeps) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      if (samples[i].axis == sw.axis) idx.push_back(i);
+    Panel p{sw.axis, "offset (" + unit_of(sw.axis) + ")", "% of grasps", 0, 100,
+            {{"success", "#2a9d3f", {}, {}}, {"misaligned", "#e9a21b", {}, {}}, {"failure", "#c0392b", {}, {}}}};
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      Rates w;
+      for (std::size_t q = (k >= 5 ? k - 5 : 0); q <= std::min(idx.size() - 1, k + 5); ++q) w.add(records[idx[q]].outcome);
+      for (auto& s : p.series) s.x.push_back(samples[idx[k]].offset);
+      p.series[0].y.push_back(100.0 * w.s / w.n);
+      p.series[1].y.push_back(100.0 * w.m / w.n);
+      p.series[2].y.push_back(100.0 * w.f / w.n);
+    }
+    panels.push_back(p);
+  }
+  std::filesystem::create_directories(dir);
+  write_file_atomic(dir / "grasps.csv", csv.str());
+  write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
+  write_file_atomic(dir / "table.md", table.str());
+  const std::string png = write_svg_and_png(
+      (dir / "alignment.svg").string(),
+      svg_plot(session.scenario.name + ": outcome rates against offset (" + session.model->fingers.method + ", " +
+                   session.engine_name + ")",
+               panels));
+  return {summary, table.str(), png};
+}
+
+
 Command add_align_command(CLI::App& app) {
   auto* sub = app.add_subcommand("align", "Run the offset sweeps (paper Table 1) and write grasps.csv, summary, table and plots");
   auto opt = std::make_shared<SessionOptions>();
@@ -48,111 +156,13 @@ Command add_align_command(CLI::App& app) {
   sub->add_flag("--json", *json, "Print summary.json on stdout");
   return {sub, [=] {
             Session session(*opt);
-            std::vector<SweepAxis> sweeps;
-            std::vector<std::string> wanted;
-            std::stringstream ss(*axes);
-            for (std::string a; std::getline(ss, a, ',');)
-              if (!a.empty()) wanted.push_back(a);
-            for (const std::string& a : wanted) {
-              bool found = false;
-              for (const SweepAxis& s : session.scenario.sweeps) found |= s.axis == a;
-              if (!found) {
-                std::string known;
-                for (const SweepAxis& s : session.scenario.sweeps) known += " " + s.axis;
-                throw InputError("--axes: the scenario has no sweep along '" + a + "'; its sweeps:" + known);
-              }
-            }
-            for (const SweepAxis& s : session.scenario.sweeps)
-              if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.axis) != wanted.end()) sweeps.push_back(s);
-            if (sweeps.empty()) throw InputError(session.scenario.file.string() + ": experiments.sweeps: the scenario defines no sweeps");
-            std::vector<GraspSample> samples;
-            for (const GraspSample& g : sweep_grasps(session.scenario.X_OT_nominal, sweeps)) samples.push_back(g);
-            if (*every > 1) {
-              std::vector<GraspSample> kept;
-              std::map<std::string, int> index;
-              for (const GraspSample& g : samples)
-                if (index[g.axis]++ % *every == 0) kept.push_back(g);
-              samples = kept;
-            }
-            std::vector<Pose> grasps;
-            for (const GraspSample& g : samples) grasps.push_back(g.X_OT);
-            Progress progress("align " + session.scenario.name, grasps.size());
-            session.simulator->nominal_record();
-            const auto records = session.simulator->run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
-            progress.finish();
-
-            // grasps.csv, and the rates per axis, per group and in total
-            std::ostringstream csv;
-            csv << "axis,offset,unit,outcome,reason,pose_error_mm,pose_error_deg\n";
-            std::map<std::string, Rates> per_axis;
-            Rates position, angle, total;
-            for (std::size_t i = 0; i < records.size(); ++i) {
-              const GraspRecord& r = records[i];
-              std::string reason = r.outcome == Outcome::Failure ? r.reason_class() : "";
-              char line[256];
-              std::snprintf(line, sizeof line, "%s,%.6g,%s,%s,%s,%.6g,%.6g\n", samples[i].axis.c_str(), samples[i].offset,
-                            unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
-              csv << line;
-              per_axis[samples[i].axis].add(r.outcome);
-              (samples[i].axis.size() == 3 ? angle : position).add(r.outcome);
-              total.add(r.outcome);
-            }
-            nlohmann::json axes_json = nlohmann::json::object();
-            for (const auto& [a, r] : per_axis) axes_json[a] = r.json();
-            nlohmann::json summary{{"scenario", session.scenario.name},
-                                   {"fingers", {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}}},
-                                   {"engine", session.engine_name},
-                                   {"every", *every},
-                                   {"grasps", records.size()},
-                                   {"nominal", to_string(session.simulator->nominal_record().outcome)},
-                                   {"per_axis", axes_json},
-                                   {"position_offsets", position.json()},
-                                   {"angle_offsets", angle.json()},
-                                   {"total", total.json()}};
-            std::ostringstream table;
-            table << "| " << session.scenario.name << " (" << session.model->fingers.method << ", " << session.engine_name
-                  << ") | grasps | success % | misaligned % | failure % |\n|---|---|---|---|---|\n";
-            auto row = [&](const std::string& name, const Rates& r) {
-              char b[200];
-              std::snprintf(b, sizeof b, "| %s | %d | %.1f | %.1f | %.1f |\n", name.c_str(), r.n, r.n ? 100.0 * r.s / r.n : 0.0,
-                            r.n ? 100.0 * r.m / r.n : 0.0, r.n ? 100.0 * r.f / r.n : 0.0);
-              table << b;
-            };
-            for (const auto& [a, r] : per_axis) row(a + " (" + unit_of(a) + ")", r);
-            row("position offsets", position);
-            row("angle offsets", angle);
-            row("total", total);
-
-            // Figures 7/10: rates against offset, a centred moving window of ±5 samples
-            std::vector<Panel> panels;
-            for (const SweepAxis& sw : sweeps) {
-              std::vector<std::size_t> idx;
-              for (std::size_t i = 0; i < samples.size(); ++i)
-                if (samples[i].axis == sw.axis) idx.push_back(i);
-              Panel p{sw.axis, "offset (" + unit_of(sw.axis) + ")", "% of grasps", 0, 100,
-                      {{"success", "#2a9d3f", {}, {}}, {"misaligned", "#e9a21b", {}, {}}, {"failure", "#c0392b", {}, {}}}};
-              for (std::size_t k = 0; k < idx.size(); ++k) {
-                Rates w;
-                for (std::size_t q = (k >= 5 ? k - 5 : 0); q <= std::min(idx.size() - 1, k + 5); ++q) w.add(records[idx[q]].outcome);
-                for (auto& s : p.series) s.x.push_back(samples[idx[k]].offset);
-                p.series[0].y.push_back(100.0 * w.s / w.n);
-                p.series[1].y.push_back(100.0 * w.m / w.n);
-                p.series[2].y.push_back(100.0 * w.f / w.n);
-              }
-              panels.push_back(p);
-            }
+            const AlignmentRun run = alignment_experiment(session, *axes, *every, *out);
+            const std::string& png = run.png;
+            const nlohmann::json& summary = run.summary;
             const std::filesystem::path dir = *out;
-            std::filesystem::create_directories(dir);
-            write_file_atomic(dir / "grasps.csv", csv.str());
-            write_file_atomic(dir / "summary.json", summary.dump(2) + "\n");
-            write_file_atomic(dir / "table.md", table.str());
-            const std::string png = write_svg_and_png(
-                (dir / "alignment.svg").string(),
-                svg_plot(session.scenario.name + ": outcome rates against offset (" + session.model->fingers.method + ", " +
-                             session.engine_name + ")",
-                         panels));
+            const std::string table = run.table;
             if (*json) std::cout << summary.dump(2) << '\n';
-            else std::cout << table.str() << "written: " << dir.string() << "/{grasps.csv,summary.json,table.md,alignment.svg"
+            else std::cout << table << "written: " << dir.string() << "/{grasps.csv,summary.json,table.md,alignment.svg"
                            << (png.empty() ? "" : ",alignment.png") << "}\n";
             return kExitOk;
           }};

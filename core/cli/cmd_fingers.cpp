@@ -8,6 +8,7 @@
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
+#include "fingers_json.hpp"
 #include "session.hpp"
 
 namespace ff::cli {
@@ -45,6 +46,17 @@ nlohmann::json finger_pair_json(const GeneratedFingers& g, const Scenario& s) {
           {"fingers", fingers}};
 }
 
+nlohmann::json write_finger_files(const GeneratedFingers& g, const Scenario& s, const std::filesystem::path& dir) {
+  const nlohmann::json report = finger_pair_json(g, s);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw RuntimeError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  write_stl(dir / "left.stl", g.pair.left, "fingerforge left finger " + g.pair.method);
+  write_stl(dir / "right.stl", g.pair.right, "fingerforge right finger " + g.pair.method);
+  write_file_atomic(dir / "fingers.json", report.dump(2) + "\n");
+  return report;
+}
+
 Command add_fingers_command(CLI::App& app) {
   auto* sub = app.add_subcommand("fingers", "Generate a finger pair and write printable STL files and fingers.json");
   auto opt = std::make_shared<SessionOptions>();
@@ -63,14 +75,8 @@ Command add_fingers_command(CLI::App& app) {
               g.left_check = check_printable(g.pair.left, s.fingers.ifm.cell_m);
               g.right_check = check_printable(g.pair.right, s.fingers.ifm.cell_m);
             }
-            const nlohmann::json report = finger_pair_json(g, s);
             const std::filesystem::path dir = *out;
-            std::error_code ec;
-            std::filesystem::create_directories(dir, ec);
-            if (ec) throw RuntimeError(dir.string() + ": cannot create the output folder (" + ec.message() + ")");
-            write_stl(dir / "left.stl", g.pair.left, "fingerforge left finger " + g.pair.method);
-            write_stl(dir / "right.stl", g.pair.right, "fingerforge right finger " + g.pair.method);
-            write_file_atomic(dir / "fingers.json", report.dump(2) + "\n");
+            const nlohmann::json report = write_finger_files(g, s, dir);
             if (*json) {
               std::cout << report.dump(2) << '\n';
             } else {

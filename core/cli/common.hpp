@@ -45,5 +45,6 @@ Command add_fingers_command(CLI::App& app);
 Command add_scene_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_align_command(CLI::App& app);
+Command add_design_command(CLI::App& app);
 
 }  // namespace ff::cli

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       ff::cli::add_scene_command(app),
       ff::cli::add_evaluate_command(app),
       ff::cli::add_align_command(app),
+      ff::cli::add_design_command(app),
       ff::cli::add_simulate_command(app),
   };
   try {

@@ -11,6 +11,9 @@
 #include <iterator>
 #include <memory>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include "test_support.hpp"
 
 namespace {
@@ -323,3 +326,65 @@ TEST(Cli, AlignRefusesUnknownAxis) {
 // The paper's full sweeps with the PFO start values: 1246 and 1526 grasps (minutes: slow).
 TEST(CliSlow, AlignBracketFullSweeps) { check_align("bracket", "--method pfo", 1246); }
 TEST(CliSlow, AlignHeatshieldFullSweeps) { check_align("heatshield", "--method pfo", 1526); }
+
+namespace {
+nlohmann::json without_timings(const std::filesystem::path& design_json) {
+  nlohmann::json j = nlohmann::json::parse(read(design_json));
+  j.erase("timings");
+  return j;
+}
+int journal_lines(const std::filesystem::path& dir) {
+  return std::filesystem::exists(dir / "journal.jsonl") ? lines(read(dir / "journal.jsonl")) : 0;
+}
+}  // namespace
+
+// From a deliberately loose start (large clearance, no depth) the simplex finds a better cube design.
+TEST(Cli, DesignCubeImprovesOverItsStart) {
+  ff::test::TempDir dir;
+  const CliRun r = run("design " + scen("cube") +
+                       " --method ifm --param clearance=2 --param funnel_width=5 --param funnel_angle=10 --budget 10 --no-align -o " + dir.path().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = without_timings(dir / "design.json");
+  EXPECT_GT(j["q_best"].get<double>(), j["q_start"].get<double>()) << j.dump(2);
+  EXPECT_EQ(j["evaluations"], 10);
+  EXPECT_EQ(journal_lines(dir.path()), 10);
+  for (const char* f : {"left.stl", "right.stl", "fingers.json", "convergence.svg", "run.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  EXPECT_EQ(run("mesh " + (dir / "left.stl").string() + " --solid").code, 0);
+}
+
+// kill -9 in the middle of a design run, then --resume: the same design.json (timings aside)
+// as an uninterrupted run with the same seed, without repeating the journaled evaluations.
+TEST(Cli, DesignKilledAndResumedEndsLikeAnUninterruptedRun) {
+  ff::test::TempDir dir;
+  const std::string args = "design " + scen("cube") + " --method ifm --budget 8 --grasps 10 --align-every 5 ";
+  const auto whole = dir / "whole", killed = dir / "killed";
+  ASSERT_EQ(run(args + "-o " + whole.string()).code, 0);
+
+  const std::string cmd = std::string(FF_BINARY_DIR) + "/fingerforge " + args + "-o " + killed.string() + " >/dev/null 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  int pid = 0;
+  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  for (int i = 0; i < 600 && journal_lines(killed) < 3; ++i) usleep(50000);
+  ASSERT_GE(journal_lines(killed), 3) << "the run did not get going";
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  usleep(200000);
+  const int journaled = journal_lines(killed);
+  ASSERT_LT(journaled, 8) << "the run finished before it was killed";
+  EXPECT_FALSE(std::filesystem::exists(killed / "design.json"));
+
+  const CliRun r = run("design --resume " + killed.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(without_timings(killed / "design.json"), without_timings(whole / "design.json"));
+  const auto t = nlohmann::json::parse(read(killed / "design.json"))["timings"];
+  EXPECT_EQ(t["evaluations_from_journal"], journaled);
+  EXPECT_EQ(t["evaluations_run_now"], 8 - journaled);
+  EXPECT_EQ(read(killed / "alignment" / "grasps.csv"), read(whole / "alignment" / "grasps.csv"));
+}
+
+TEST(Cli, DesignRefusesBadOptions) {
+  EXPECT_EQ(run("design " + scen("cube") + " --method ifm --algorithm simplex --budget 2 -o /tmp/ff-design-bad").code, 2);
+  EXPECT_EQ(run("design --resume /nonexistent-ff-dir").code, 2);
+  EXPECT_EQ(run("design --resume /tmp --method ifm").code, 2);
+}

@@ -1,0 +1,213 @@
+// `fingerforge design SCENARIO --method pfo|ifm [--engine NAME] [--optimizer NAME]
+// [--algorithm NAME] [--budget N] [--grasps N] -o DIR` and `fingerforge design --resume DIR`:
+// the whole method. Optimizes the finger parameters for Q, journaling every evaluation, then
+// writes the best fingers (left.stl, right.stl, fingers.json), design.json, journal.jsonl,
+// convergence.svg and, unless --no-align, the alignment experiment of the best design.
+#include <filesystem>
+#include <fstream>
+
+#include "align_experiment.hpp"
+#include "common.hpp"
+#include "fingerforge/design.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingers_json.hpp"
+#include "report_json.hpp"
+#include "session.hpp"
+#include "svg_plot.hpp"
+
+namespace ff::cli {
+namespace {
+
+struct DesignOptions {
+  SessionOptions session;
+  std::string optimizer, algorithm, out, resume;
+  int budget = -1, grasps = -1, align_every = 1;
+  double max_time_s = 0;
+  bool no_align = false;
+};
+
+// run.json: the options of a run, so that --resume DIR continues it exactly.
+nlohmann::json options_json(const DesignOptions& o) {
+  return {{"scenario", std::filesystem::absolute(o.session.scenario).string()},
+          {"method", o.session.method},
+          {"params", o.session.params},
+          {"engine", o.session.engine},
+          {"engine_set", o.session.engine_set},
+          {"seed", o.session.seed},
+          {"optimizer", o.optimizer},
+          {"algorithm", o.algorithm},
+          {"budget", o.budget},
+          {"grasps", o.grasps},
+          {"max_time_s", o.max_time_s},
+          {"align_every", o.align_every},
+          {"no_align", o.no_align}};
+}
+
+DesignOptions options_from(const nlohmann::json& j, const DesignOptions& cli) {
+  DesignOptions o;
+  o.session.scenario = j.at("scenario").get<std::string>();
+  o.session.method = j.at("method").get<std::string>();
+  o.session.params = j.at("params").get<std::vector<std::string>>();
+  o.session.engine = j.at("engine").get<std::string>();
+  o.session.engine_set = j.at("engine_set").get<std::vector<std::string>>();
+  o.session.seed = j.at("seed").get<long>();
+  o.session.threads = cli.session.threads;  // the only option a resume may change: results do not depend on it
+  o.optimizer = j.at("optimizer").get<std::string>();
+  o.algorithm = j.at("algorithm").get<std::string>();
+  o.budget = j.at("budget").get<int>();
+  o.grasps = j.at("grasps").get<int>();
+  o.max_time_s = j.at("max_time_s").get<double>();
+  o.align_every = j.at("align_every").get<int>();
+  o.no_align = j.at("no_align").get<bool>();
+  o.out = cli.resume;
+  return o;
+}
+
+std::string convergence_svg(const std::vector<JournalEntry>& journal, const std::string& title) {
+  Panel p{"Q per evaluation", "evaluation", "Q", 0, 1, {{"Q of the design", "#8aa0c8", {}, {}}, {"best so far", "#1f4e9c", {}, {}}}};
+  double best = 0, ymax = 0.1;
+  for (const JournalEntry& e : journal) {
+    best = std::max(best, e.Q);
+    ymax = std::max(ymax, e.Q);
+    for (auto& s : p.series) s.x.push_back(e.k);
+    p.series[0].y.push_back(e.Q);
+    p.series[1].y.push_back(best);
+  }
+  p.y_max = std::min(1.0, std::ceil(ymax * 11) / 10);
+  return svg_plot(title, {p}, 1);
+}
+
+int run(DesignOptions o) {
+  const bool resume = !o.resume.empty();
+  if (resume) {
+    const std::filesystem::path run_file = std::filesystem::path(o.resume) / "run.json";
+    if (!std::filesystem::exists(run_file)) throw InputError(run_file.string() + ": not found; --resume needs a folder a design run wrote");
+    o = options_from(nlohmann::json::parse(read_file(run_file)), o);
+  } else if (o.session.scenario.empty() || o.out.empty()) {
+    throw InputError("design needs SCENARIO and -o DIR (or --resume DIR)");
+  }
+  const std::filesystem::path dir = o.out;
+  Session session(o.session);
+  Scenario& s = session.scenario;
+  if (o.grasps > 0) s.quality.evaluation.grasps = o.grasps;
+  if (!session.choice.method) throw InputError("design needs a finger method (--method pfo|ifm), not fixed fingers");
+  const FingerMethod& method = *session.choice.method;
+  const std::string optimizer_name = o.optimizer.empty() ? s.optimizer.name : o.optimizer;
+  DesignSettings settings;
+  settings.algorithm = o.algorithm.empty() ? s.optimizer.algorithm : o.algorithm;
+  settings.budget = o.budget > 0 ? o.budget : s.optimizer.budget;
+  settings.max_time_s = o.max_time_s > 0 ? o.max_time_s : s.optimizer.wall_time_s;
+  settings.x_tolerance = s.optimizer.tolerance;
+  settings.seed = session.seed;
+  settings.threads = session.threads;
+  const auto optimizer = Registry::global().create<Optimizer>(PluginKind::Optimizer, optimizer_name);
+  {
+    const auto algs = optimizer->algorithms();
+    if (std::find(algs.begin(), algs.end(), settings.algorithm) == algs.end()) {
+      std::string known;
+      for (const auto& a : algs) known += " " + a;
+      throw InputError("--algorithm '" + settings.algorithm + "': the " + optimizer_name + " optimizer offers:" + known);
+    }
+  }
+  std::filesystem::create_directories(dir);
+  if (!resume) write_file_atomic(dir / "run.json", options_json(o).dump(2) + "\n");
+  Journal journal(dir / "journal.jsonl", resume);
+  const DesignSpace space(method.params);
+  const EvaluationSets sets = evaluation_sets(s, session.seed);
+  const DesignEvaluator evaluate =
+      make_evaluator(s, session.object, method, *session.engine, session.engine_settings, sets, session.threads);
+  log("design " + s.name + ": " + method.plugin + ", " + std::to_string(space.free.size()) + " free parameters, " +
+      optimizer_name + " " + settings.algorithm + ", budget " + std::to_string(settings.budget) + " evaluations of " +
+      std::to_string(sets.evaluation.size() + sets.robustness.size()) + " grasps, engine " + session.engine_name +
+      (resume ? ", resuming from " + std::to_string(journal.entries().size()) + " journaled evaluations" : ""));
+  const auto t0 = std::chrono::steady_clock::now();
+  int fresh = 0, logged = 0;
+  const DesignResult r = run_design(space, session.choice.values, *optimizer, settings, evaluate, journal,
+                                    [&](const JournalEntry& e, const JournalEntry& best, bool replayed) {
+                                      if (e.k + 1 <= logged && !replayed) return;  // a point proposed again
+                                      logged = std::max(logged, e.k + 1);
+                                      if (!replayed) ++fresh;
+                                      const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                                      const double eta = fresh > 0 ? el / fresh * (settings.budget - journal.entries().size()) : 0;
+                                      char b[300];
+                                      std::snprintf(b, sizeof b, "evaluation %d of %d%s: Q %.4f%s, best %.4f, ETA %.0f s", e.k + 1,
+                                                    settings.budget, replayed ? " (from the journal)" : "", e.Q,
+                                                    e.refused.empty() ? "" : " (refused)", best.Q, std::max(0.0, eta));
+                                      log(b);
+                                    });
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // The best design again, to write its fingers and its full report.
+  const GeneratedFingers best = generate_fingers(method, s, session.object, r.best.params);
+  const nlohmann::json fingers = write_finger_files(best, s, dir);
+  session.use_fingers(best.pair);
+  const Evaluation ev = evaluate_design(*session.simulator, sets, session.threads);
+  nlohmann::json design{{"scenario", s.name},
+                        {"method", method.plugin},
+                        {"engine", session.engine_name},
+                        {"engine_settings", session.engine_settings},
+                        {"optimizer", optimizer_name},
+                        {"algorithm", settings.algorithm},
+                        {"seed", session.seed},
+                        {"budget", settings.budget},
+                        {"evaluations", r.evaluations},
+                        {"stop_reason", r.stop_reason},
+                        {"start_parameters", r.start.params},
+                        {"start_indices", r.start.indices},
+                        {"q_start", r.start.Q},
+                        {"best_parameters", r.best.params},
+                        {"best_evaluation", r.best.k},
+                        {"q_best", r.best.Q},
+                        {"quality", quality_json(ev.quality, s)},
+                        {"fingers", fingers["fingers"]}};
+  write_file_atomic(dir / "convergence.svg", convergence_svg(journal.entries(), s.name + ": " + method.plugin + " " + settings.algorithm));
+  if (!o.no_align) {
+    const AlignmentRun a = alignment_experiment(session, "", o.align_every, dir / "alignment");
+    design["alignment"] = {{"every", o.align_every},
+                           {"position_offsets", a.summary["position_offsets"]},
+                           {"angle_offsets", a.summary["angle_offsets"]},
+                           {"total", a.summary["total"]}};
+  }
+  nlohmann::json with_timings = design;
+  with_timings["timings"] = {{"optimization_wall_s", wall_s}, {"evaluations_run_now", fresh},
+                             {"evaluations_from_journal", r.replayed}, {"threads", session.threads}};
+  write_file_atomic(dir / "design.json", with_timings.dump(2) + "\n");
+  std::printf("%s, %s on %s: Q %.4f -> %.4f after %d evaluations (%s), %.0f s\n", s.name.c_str(), method.plugin.c_str(),
+              session.engine_name.c_str(), r.start.Q, r.best.Q, r.evaluations, r.stop_reason.c_str(), wall_s);
+  for (const auto& [k, v] : r.best.params) std::printf("  %-14s %10.4g  (start %.4g)\n", k.c_str(), v, r.start.params.at(k));
+  print_quality(ev.quality);
+  std::printf("written: %s/{left.stl,right.stl,fingers.json,design.json,journal.jsonl,convergence.svg%s}\n", dir.c_str(),
+              o.no_align ? "" : ",alignment/");
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_design_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("design", "Optimize the fingers for a scenario (resumable) and write the best design");
+  auto o = std::make_shared<DesignOptions>();
+  sub->add_option("SCENARIO", o->session.scenario, "Scenario YAML file (not with --resume)");
+  add_finger_options(*sub, o->session);
+  sub->add_option("--engine", o->session.engine, "Physics engine plugin (default: the scenario's)");
+  sub->add_option("--engine-set", o->session.engine_set, "Engine setting key=value (repeatable)");
+  sub->add_option("--threads", o->session.threads, "Threads for grasp batches (default: all cores)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", o->session.seed, "Random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
+  sub->add_option("--optimizer", o->optimizer, "Optimizer plugin (default: the scenario's optimizer.name)");
+  sub->add_option("--algorithm", o->algorithm, "Optimizer algorithm, e.g. nelder-mead, sbplx, bobyqa, cobyla, praxis, crs2, isres, direct-l");
+  sub->add_option("--budget", o->budget, "Evaluations, the start included (default: the scenario's optimizer.budget)")->check(CLI::PositiveNumber);
+  sub->add_option("--max-time", o->max_time_s, "Wall-time budget in s (makes the result depend on the machine's speed)");
+  sub->add_option("--grasps", o->grasps, "Evaluation set size (default: the scenario's)")->check(CLI::PositiveNumber);
+  sub->add_option("--align-every", o->align_every, "Alignment experiment of the best design on every K-th sweep sample")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--no-align", o->no_align, "Skip the alignment experiment of the best design");
+  sub->add_option("-o,--output", o->out, "Folder for the results");
+  sub->add_option("--resume", o->resume, "Continue the run in this folder (after a kill), with its own options");
+  return {sub, [o] {
+            if (!o->resume.empty() && (!o->session.scenario.empty() || !o->out.empty() || !o->session.method.empty()))
+              throw InputError("--resume DIR continues a run with the options it was started with; give no SCENARIO, -o or --method");
+            return run(*o);
+          }};
+}
+
+}  // namespace ff::cli
