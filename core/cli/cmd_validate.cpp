@@ -2,6 +2,7 @@
 // the figures a user checks against their task (sizes in mm, mass in g, stroke, force, grasps).
 #include "common.hpp"
 #include "fingerforge/error.hpp"
+#include "fingerforge/finger_design.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/registry.hpp"
 #include "fingerforge/scenario.hpp"
@@ -26,6 +27,13 @@ Command add_validate_command(CLI::App& app) {
             if (s.fixture.mesh) fixture_box = bounding_box(load_solid(*s.fixture.mesh, "fixture"));
             const Registry& reg = Registry::global();
             if (!reg.names(PluginKind::Engine).empty()) reg.require(PluginKind::Engine, s.engine.name);
+            if (!reg.names(PluginKind::Fingers).empty()) {
+              try {
+                reg.require(PluginKind::Fingers, finger_plugin_name(s.fingers.method));
+              } catch (const InputError& e) {
+                throw InputError(s.file.string() + ": fingers.method: " + e.what());
+              }
+            }
 
             nlohmann::json sweeps = nlohmann::json::object();
             for (const auto& ax : s.sweeps) {

@@ -131,7 +131,9 @@ TEST(Scenario, BadPoseLength) {
 }
 TEST(Scenario, MissingMeshFile) { expect_error("mesh: cube.scad", "mesh: nope.stl", {"object.mesh", "does not exist"}); }
 TEST(Scenario, WrongMeshExtension) { expect_error("mesh: cube.scad", "mesh: cube.step", {"object.mesh", "extension"}); }
-TEST(Scenario, BadChoice) { expect_error("method: ifm", "method: magic", {"fingers.method", "pfo, ifm"}); }
+TEST(Scenario, BadChoice) {
+  expect_error("angle_deg: 8}", "angle_deg: 8, distribution: cauchy}", {"distribution", "uniform, gaussian"});
+}
 TEST(Scenario, LineAndColumnAreRight) {
   // mass_g sits on line 7 of the cube scenario (1-based) in column 3
   const auto file = test::scenario("cube");
