@@ -16,9 +16,19 @@ ff_test_plugin(test-plugin-bad-version plugins/bad_version.cpp)
 ff_test_plugin(test-plugin-bad-size plugins/bad_size.cpp)
 ff_test_plugin(test-plugin-no-entry plugins/no_entry.cpp)
 ff_test_plugin(test-plugin-duplicate plugins/good.cpp)
+# Engines that fail on purpose (fault injection), in their own folder: only the tests load them.
+set(FF_FAULT_PLUGIN_DIR ${CMAKE_BINARY_DIR}/fault-plugins)
+foreach(fault nan throw restless)
+  add_library(fault-engine-${fault} MODULE plugins/fault_engine.cpp)
+  target_link_libraries(fault-engine-${fault} PRIVATE fingerforge)
+  target_compile_definitions(fault-engine-${fault} PRIVATE FF_FAULT="${fault}")
+  set_target_properties(fault-engine-${fault} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${FF_FAULT_PLUGIN_DIR}
+    CXX_VISIBILITY_PRESET hidden)
+endforeach()
 
 set(FF_TEST_DEFS
-  FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}" FF_TEST_PLUGIN_DIR="${FF_TEST_PLUGIN_DIR}")
+  FF_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FF_BINARY_DIR="${CMAKE_BINARY_DIR}" FF_TEST_PLUGIN_DIR="${FF_TEST_PLUGIN_DIR}"
+  FF_FAULT_PLUGIN_DIR="${FF_FAULT_PLUGIN_DIR}")
 
 # Test suites whose name ends in "Slow" get the label `slow` instead (the README's test
 # command skips them; run them with ctest -L slow).
@@ -40,6 +50,8 @@ ff_test(fingers_tests unit unit/fingers_test.cpp)
 ff_test(design_tests unit unit/design_test.cpp)
 add_dependencies(design_tests ff-optimizer-nlopt)
 add_dependencies(fingers_tests ff-fingers-pfo-openscad ff-fingers-ifm-imprint)
+ff_test(fault_tests integration integration/fault_test.cpp)
+add_dependencies(fault_tests fingerforge-cli fault-engine-nan fault-engine-throw fault-engine-restless ff-fingers-ifm-imprint)
 ff_test(integration_tests integration integration/cli_test.cpp)
 add_dependencies(integration_tests fingerforge-cli ff-engine-ode ff-fingers-pfo-openscad ff-fingers-ifm-imprint ff-optimizer-nlopt)
 add_subdirectory(bench)

@@ -1,0 +1,64 @@
+// Engines that misbehave on purpose, for the fault-injection tests. A kinematic stand-in
+// world: static bodies stay, the base follows its commanded velocity, the fingers follow
+// their motor. Once the base has moved (so settling is unaffected), the fault named by
+// FF_FAULT strikes: "nan" returns NaN poses, "throw" throws from step(), "restless" makes the
+// fingers jitter forever so that they never come to rest.
+#include <cmath>
+#include <stdexcept>
+
+#include "fingerforge/engine_api.hpp"
+#include "fingerforge/plugin_api.hpp"
+
+namespace {
+
+class FaultWorld final : public ff::World {
+ public:
+  explicit FaultWorld(const ff::WorldDesc& d) : d_(d) {
+    for (const auto& b : d.bodies) X_.push_back(b.X_WB);
+  }
+  void set_base_velocity(const ff::Vec3& v, const ff::Vec3&) override {
+    v_ = v;
+    if (v.norm() > 0) moved_ = true;
+  }
+  void set_finger_motor(double speed, double) override { speed_ = speed; }
+  void set_finger_position(double q) override { q_ = q; }
+  void set_body_pose(int body, const ff::Pose& X) override { X_[body] = X; }
+  void step() override {
+    ++steps_;
+    if (moved_ && std::string(FF_FAULT) == "throw" && steps_ > 50) throw std::runtime_error("injected engine fault");
+    X_[d_.base].translation() += v_ * d_.time_step_s;
+    q_ = std::min(d_.travel_m, std::max(0.0, q_ + speed_ * d_.time_step_s));
+    if (moved_ && std::string(FF_FAULT) == "restless") q_ = (steps_ % 2 ? 0.2 : 0.8) * d_.travel_m;
+  }
+  ff::BodyState body_state(int body) const override {
+    ff::BodyState s;
+    s.X_WB = X_[body];
+    if (body == d_.finger_left || body == d_.finger_right) s.X_WB = X_[d_.base];
+    if (moved_ && std::string(FF_FAULT) == "nan" && steps_ > 50) s.X_WB.translation().x() = std::nan("");
+    return s;
+  }
+  double finger_position(int) const override { return q_; }
+  const std::vector<ff::Contact>& contacts() const override { return contacts_; }
+
+ private:
+  ff::WorldDesc d_;
+  std::vector<ff::Pose> X_;
+  ff::Vec3 v_ = ff::Vec3::Zero();
+  double speed_ = 0, q_ = 0;
+  long steps_ = 0;
+  bool moved_ = false;
+  std::vector<ff::Contact> contacts_;
+};
+
+class FaultEngine final : public ff::Engine {
+ public:
+  std::map<std::string, std::string> default_settings() const override { return {}; }
+  std::string narrow_phase() const override { return "none (fault injection)"; }
+  std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override { return std::make_unique<FaultWorld>(d); }
+};
+
+const char* const kCaps[] = {"fault-injection", nullptr};
+
+}  // namespace
+
+FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "fault-" FF_FAULT, "1.0", "an engine that fails on purpose", FaultEngine, kCaps)
