@@ -45,7 +45,8 @@ ff_test(unit_tests unit
   unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/collision_test.cpp unit/quality_test.cpp)
 ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp)
 add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-no-entry test-plugin-duplicate)
-add_dependencies(physics_tests ff-engine-ode)
+# every engine plugin, built before the tests are listed: the physics tests run once per engine found
+add_dependencies(physics_tests ff-engine-ode ff-engine-bullet)
 ff_test(fingers_tests unit unit/fingers_test.cpp)
 ff_test(design_tests unit unit/design_test.cpp)
 add_dependencies(design_tests ff-optimizer-nlopt)

@@ -388,3 +388,21 @@ TEST(Cli, DesignRefusesBadOptions) {
   EXPECT_EQ(run("design --resume /nonexistent-ff-dir").code, 2);
   EXPECT_EQ(run("design --resume /tmp --method ifm").code, 2);
 }
+
+// The same evaluation twice, and with 1 and 2 threads: evaluation.json byte for byte equal
+// once the timings are removed.
+TEST(Cli, EvaluationIsReproducibleAndThreadIndependent) {
+  ff::test::TempDir dir;
+  std::string outputs[3];
+  const char* threads[3] = {"1", "2", "2"};
+  for (int i = 0; i < 3; ++i) {
+    const auto out = dir / ("e" + std::to_string(i));
+    const CliRun r = run("evaluate " + scen("bracket") + " --method pfo --grasps 12 --threads " + threads[i] + " -o " + out.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    nlohmann::json j = nlohmann::json::parse(read(out / "evaluation.json"));
+    j.erase("timings");
+    outputs[i] = j.dump(2);
+  }
+  EXPECT_EQ(outputs[0], outputs[1]);
+  EXPECT_EQ(outputs[1], outputs[2]);
+}
