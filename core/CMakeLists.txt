@@ -18,6 +18,7 @@ add_library(fingerforge SHARED
   src/finger_design.cpp
   src/evaluation.cpp
   src/design.cpp
+  src/physics_checks.cpp
   src/quality/outcomes.cpp
   src/quality/coverage.cpp
   src/quality/alignment.cpp
@@ -36,7 +37,7 @@ set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 install(TARGETS fingerforge LIBRARY DESTINATION lib)
 install(DIRECTORY include/fingerforge DESTINATION include)
 
-add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp)
+add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp)
 set_target_properties(fingerforge-cli PROPERTIES OUTPUT_NAME fingerforge RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fingerforge-cli PRIVATE fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 install(TARGETS fingerforge-cli RUNTIME DESTINATION bin)

@@ -46,5 +46,6 @@ Command add_scene_command(CLI::App& app);
 Command add_evaluate_command(CLI::App& app);
 Command add_align_command(CLI::App& app);
 Command add_design_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 
 }  // namespace ff::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
       ff::cli::add_evaluate_command(app),
       ff::cli::add_align_command(app),
       ff::cli::add_design_command(app),
+      ff::cli::add_compare_command(app),
       ff::cli::add_simulate_command(app),
   };
   try {

@@ -155,6 +155,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     throw InputError(yaml::location(file, e.mark) + ": not valid YAML: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull()) throw InputError(file.string() + ": the scenario file is empty");
+  if (!root.IsMap()) throw InputError(yaml::location(file, root.Mark()) + ": a scenario is a map of keys (name, object, gripper, …)");
   const std::filesystem::path dir = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
   Scenario s;
   s.file = file;
@@ -328,8 +329,8 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
       const YAML::Node set = f.node("settings");
       if (!set.IsMap()) f.fail_key("settings", "a map of setting: value was expected");
       for (const auto& kv : set) {
-        if (!kv.second.IsScalar()) f.fail(kv.second, f.field("settings." + kv.first.as<std::string>()), "a scalar value was expected");
-        s.engine.settings[kv.first.as<std::string>()] = kv.second.Scalar();
+        if (!kv.second.IsScalar()) f.fail(kv.second, f.field("settings." + f.key_name(kv.first)), "a scalar value was expected");
+        s.engine.settings[f.key_name(kv.first)] = kv.second.Scalar();
       }
     } else {
       f.node("settings", false);

@@ -28,9 +28,14 @@ void Fields::fail_key(const std::string& key, const std::string& what) const {
 
 bool Fields::has(const std::string& key) const { return node_[key].IsDefined() && !node_[key].IsNull(); }
 
+std::string Fields::key_name(const YAML::Node& key) const {
+  if (!key.IsScalar()) fail(key, path_.empty() ? "(top level)" : path_, "a key must be a plain name, not a list or a map");
+  return key.Scalar();
+}
+
 std::vector<std::string> Fields::keys() const {
   std::vector<std::string> k;
-  for (const auto& kv : node_) k.push_back(kv.first.as<std::string>());
+  for (const auto& kv : node_) k.push_back(key_name(kv.first));
   return k;
 }
 
@@ -42,7 +47,7 @@ YAML::Node Fields::node(const std::string& key, bool required) {
     // mass_g): say so at that key's line rather than only "missing".
     const std::string stem = key.substr(0, key.rfind('_'));
     for (const auto& kv : node_) {
-      const std::string k = kv.first.as<std::string>();
+      const std::string k = key_name(kv.first);
       if (k != key && k.substr(0, k.rfind('_')) == stem)
         fail(kv.first, field(k), "unknown key; expected '" + key + "' (units are part of the key name)");
     }
@@ -141,7 +146,7 @@ std::vector<double> Fields::numbers(const std::string& key, std::size_t count) {
 
 void Fields::finish(const std::vector<std::string>& also_allowed) {
   for (const auto& kv : node_) {
-    const std::string k = kv.first.as<std::string>();
+    const std::string k = key_name(kv.first);
     if (used_.count(k) || std::find(also_allowed.begin(), also_allowed.end(), k) != also_allowed.end()) continue;
     std::string list;
     for (const auto& u : used_) list += (list.empty() ? "" : ", ") + u;

@@ -38,6 +38,8 @@ class Fields {
   std::vector<std::string> keys() const;
 
   [[noreturn]] void fail(const YAML::Node& at, const std::string& field, const std::string& what) const;
+  /// The text of a map key; a key that is not a plain scalar (a list, a map, `? complex`) is an error.
+  std::string key_name(const YAML::Node& key) const;
   [[noreturn]] void fail_key(const std::string& key, const std::string& what) const;
   const std::string& path() const { return path_; }
   std::string field(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }

@@ -45,7 +45,7 @@ std::string scen(const std::string& name) { return ff::test::scenario(name).stri
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers", "scene"}) {
+  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers", "scene", "evaluate", "align", "design", "compare"}) {
     const CliRun r = run(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -405,4 +405,26 @@ TEST(Cli, EvaluationIsReproducibleAndThreadIndependent) {
   }
   EXPECT_EQ(outputs[0], outputs[1]);
   EXPECT_EQ(outputs[1], outputs[2]);
+}
+
+TEST(Cli, CompareWritesPairwiseAgreementAndPoseDifferences) {
+  ff::test::TempDir dir;
+  const CliRun r = run("compare " + scen("cube") + " --method ifm --engines ode,bullet -o " + dir.path().string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read(dir / "compare.json"));
+  EXPECT_EQ(j["grasps"], 10);
+  ASSERT_EQ(j["pairs"].size(), 1u);
+  const auto& p = j["pairs"][0];
+  EXPECT_GE(p["same_outcome_pct"].get<double>(), 0.0);
+  int total = 0;
+  for (const auto& [a, row] : p["confusion"].items())
+    for (const auto& [b, n] : row.items()) total += n.get<int>();
+  EXPECT_EQ(total, 10);
+  EXPECT_TRUE(p["pose_difference_mm"].contains("p95"));
+  for (const char* e : {"ode", "bullet"}) {
+    for (const auto& c : j["engines"][e]["physics_checks"]) EXPECT_TRUE(c["pass"].get<bool>()) << e << ' ' << c.dump();
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "compare.svg"));
+  EXPECT_NE(read(dir / "report.md").find("ode vs bullet"), std::string::npos);
+  EXPECT_EQ(run("compare " + scen("cube") + " --engines ode,nosuch -o " + (dir / "x").string()).code, 2);
 }

@@ -186,3 +186,12 @@ TEST(Scenario, BadUrdfRefused) {
     EXPECT_NE(std::string(e.what()).find("prismatic"), std::string::npos) << e.what();
   }
 }
+
+// Found by tests/fuzz/run (fuzz_scenario): a YAML complex key ("? key") or a list as a key
+// made yaml-cpp throw a conversion error past the parser's own checks.
+TEST(Scenario, NonScalarKeysAreRefusedWithTheirLocation) {
+  expect_error("fingers:\n  base:\n", "fingers:\n  base:\n    ? [left]\n    : 1\n", {"a key must be a plain name"});
+  expect_error("name: cube", "[name]: cube", {"a key must be a plain name"});
+  EXPECT_THROW(parse_scenario("- a\n- b\n", "list.yaml"), InputError);
+  EXPECT_THROW(parse_scenario("just text", "scalar.yaml"), InputError);
+}

@@ -1,0 +1,207 @@
+// `fingerforge compare SCENARIO --engines ode,bullet [finger options] [--experiment
+// evaluation|alignment] [--every K] -o DIR`: the identical grasp list on each engine.
+// compare.json and report.md: per engine the outcome rates, time per grasp and the analytic
+// physics checks; per pair of engines the share of grasps with the same outcome, the confusion
+// table, and for grasps both held the difference of the final object pose (median, p95);
+// compare.svg: success rate against offset per engine (alignment experiment).
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include "common.hpp"
+#include "fingerforge/error.hpp"
+#include "fingerforge/evaluation.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/physics_checks.hpp"
+#include "progress.hpp"
+#include "session.hpp"
+#include "svg_plot.hpp"
+
+namespace ff::cli {
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q * (v.size() - 1) + 0.5)))];
+}
+int index_of(Outcome o) { return o == Outcome::Success ? 0 : o == Outcome::Misaligned ? 1 : 2; }
+const char* const kOutcomes[3] = {"success", "misaligned", "failure"};
+
+}  // namespace
+
+Command add_compare_command(CLI::App& app) {
+  auto* sub = app.add_subcommand("compare", "Run the same grasps on several engines and compare outcomes and poses");
+  auto opt = std::make_shared<SessionOptions>();
+  auto engines = std::make_shared<std::string>("ode,bullet");
+  auto experiment = std::make_shared<std::string>("alignment");
+  auto every = std::make_shared<int>(1);
+  auto out = std::make_shared<std::string>();
+  add_session_options(*sub, *opt);
+  sub->add_option("--engines", *engines, "Comma-separated engine plugins (default: ode,bullet)");
+  sub->add_option("--experiment", *experiment, "evaluation (the perturbed set) or alignment (the sweeps)")
+      ->check(CLI::IsMember({"evaluation", "alignment"}));
+  sub->add_option("--every", *every, "Alignment: every K-th sample of each sweep")->check(CLI::PositiveNumber);
+  sub->add_option("-o,--output", *out, "Folder for compare.json, report.md and compare.svg")->required();
+  return {sub, [=] {
+            std::vector<std::string> names;
+            std::stringstream ss(*engines);
+            for (std::string e; std::getline(ss, e, ',');)
+              if (!e.empty()) names.push_back(e);
+            if (names.size() < 2) throw InputError("--engines: give at least two engines, e.g. ode,bullet");
+            for (const auto& n : names) Registry::global().require(PluginKind::Engine, n);  // lists the known ones
+
+            SessionOptions first = *opt;
+            first.engine = names[0];
+            Session session(first);
+            const Scenario& s = session.scenario;
+            std::vector<GraspSample> samples;
+            if (*experiment == "evaluation") {
+              for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, session.seed)) samples.push_back(g);
+            } else {
+              std::map<std::string, int> k;
+              for (const auto& g : sweep_grasps(s.X_OT_nominal, s.sweeps))
+                if (k[g.axis]++ % *every == 0) samples.push_back(g);
+            }
+            if (samples.empty()) throw InputError(s.file.string() + ": no grasps for the " + *experiment + " experiment");
+            std::vector<Pose> grasps;
+            for (const auto& g : samples) grasps.push_back(g.X_OT);
+
+            struct PerEngine {
+              std::string name, narrow_phase;
+              std::vector<GraspRecord> records;
+              double wall_s = 0;
+              std::vector<PhysicsCheck> checks;
+            };
+            std::vector<PerEngine> runs;
+            for (const std::string& name : names) {
+              auto engine = Registry::global().create<Engine>(PluginKind::Engine, name);
+              // Settings belong to the engine that the scenario configures; others run with defaults.
+              const auto settings = name == s.engine.name ? session.engine_settings : std::map<std::string, std::string>{};
+              const GraspSimulator sim(*engine, session.model, settings);
+              PerEngine r;
+              r.name = name;
+              r.narrow_phase = engine->narrow_phase();
+              Progress progress("compare " + s.name + " on " + name, grasps.size());
+              const auto t0 = std::chrono::steady_clock::now();
+              sim.nominal_record();
+              r.records = sim.run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
+              r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+              progress.finish();
+              r.checks = analytic_checks(*engine, settings);
+              runs.push_back(std::move(r));
+            }
+
+            nlohmann::json j{{"scenario", s.name},
+                             {"experiment", *experiment},
+                             {"every", *every},
+                             {"grasps", grasps.size()},
+                             {"fingers", {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}}}};
+            std::ostringstream md;
+            md << "# " << s.name << ": " << grasps.size() << " grasps (" << *experiment << ") on " << *engines << "\n\n";
+            md << "| engine | narrow phase | success % | misaligned % | failure % | ms per grasp (wall, "
+               << (session.threads ? std::to_string(session.threads) + " threads" : std::string("all cores"))
+               << ") |\n|---|---|---|---|---|---|\n";
+            nlohmann::json per_engine = nlohmann::json::object();
+            for (const PerEngine& r : runs) {
+              const OutcomeCounts c = count_outcomes(r.records);
+              nlohmann::json checks = nlohmann::json::array();
+              for (const PhysicsCheck& pc : r.checks)
+                checks.push_back({{"name", pc.name}, {"measured", pc.measured}, {"expected", pc.expected},
+                                  {"tolerance", pc.tolerance}, {"unit", pc.unit}, {"pass", pc.pass()}});
+              per_engine[r.name] = {{"narrow_phase", r.narrow_phase},
+                                    {"success_pct", 100.0 * c.success / c.total},
+                                    {"misaligned_pct", 100.0 * c.misaligned / c.total},
+                                    {"failure_pct", 100.0 * c.failure / c.total},
+                                    {"by_reason", c.by_reason},
+                                    {"ms_per_grasp", 1e3 * r.wall_s / static_cast<double>(grasps.size())},
+                                    {"physics_checks", checks}};
+              char row[300];
+              std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", r.name.c_str(), r.narrow_phase.c_str(),
+                            100.0 * c.success / c.total, 100.0 * c.misaligned / c.total, 100.0 * c.failure / c.total,
+                            1e3 * r.wall_s / static_cast<double>(grasps.size()));
+              md << row;
+            }
+            j["engines"] = per_engine;
+            md << "\n## Analytic checks\n\n| engine | check | measured | expected | tolerance | |\n|---|---|---|---|---|---|\n";
+            for (const PerEngine& r : runs)
+              for (const PhysicsCheck& pc : r.checks) {
+                char row[300];
+                std::snprintf(row, sizeof row, "| %s | %s | %.4g %s | %.4g | ±%.3g | %s |\n", r.name.c_str(), pc.name.c_str(),
+                              pc.measured, pc.unit.c_str(), pc.expected, pc.tolerance, pc.pass() ? "pass" : "FAIL");
+                md << row;
+              }
+            md << "\n## Pairs\n";
+            nlohmann::json pairs = nlohmann::json::array();
+            for (std::size_t a = 0; a < runs.size(); ++a)
+              for (std::size_t b = a + 1; b < runs.size(); ++b) {
+                int same = 0, confusion[3][3] = {};
+                std::vector<double> dmm, ddeg;
+                for (std::size_t i = 0; i < grasps.size(); ++i) {
+                  const GraspRecord &ra = runs[a].records[i], &rb = runs[b].records[i];
+                  const int ia = index_of(ra.outcome), ib = index_of(rb.outcome);
+                  ++confusion[ia][ib];
+                  same += ia == ib;
+                  if (ra.held() && rb.held()) {
+                    const PoseDistance d = pose_distance(ra.X_TO_final, rb.X_TO_final);
+                    dmm.push_back(d.linear_m * 1e3);
+                    ddeg.push_back(d.angular_rad * 180 / 3.14159265358979323846);
+                  }
+                }
+                nlohmann::json conf = nlohmann::json::object();
+                for (int x = 0; x < 3; ++x)
+                  for (int y = 0; y < 3; ++y) conf[kOutcomes[x]][kOutcomes[y]] = confusion[x][y];
+                const double same_pct = 100.0 * same / static_cast<double>(grasps.size());
+                pairs.push_back({{"engines", {runs[a].name, runs[b].name}},
+                                 {"same_outcome_pct", same_pct},
+                                 {"confusion", conf},
+                                 {"both_held", dmm.size()},
+                                 {"pose_difference_mm", {{"median", quantile(dmm, 0.5)}, {"p95", quantile(dmm, 0.95)}}},
+                                 {"pose_difference_deg", {{"median", quantile(ddeg, 0.5)}, {"p95", quantile(ddeg, 0.95)}}}});
+                char head[300];
+                std::snprintf(head, sizeof head,
+                              "\n### %s vs %s\nSame outcome: %.1f %% of grasps. Both held: %zu grasps; final object pose "
+                              "difference median %.3f mm / %.3f°, 95th percentile %.3f mm / %.3f°.\n\n"
+                              "| %s \\\\ %s | success | misaligned | failure |\n|---|---|---|---|\n",
+                              runs[a].name.c_str(), runs[b].name.c_str(), same_pct, dmm.size(), quantile(dmm, 0.5),
+                              quantile(ddeg, 0.5), quantile(dmm, 0.95), quantile(ddeg, 0.95), runs[a].name.c_str(),
+                              runs[b].name.c_str());
+                md << head;
+                for (int x = 0; x < 3; ++x)
+                  md << "| " << kOutcomes[x] << " | " << confusion[x][0] << " | " << confusion[x][1] << " | " << confusion[x][2] << " |\n";
+              }
+            j["pairs"] = pairs;
+            const std::filesystem::path dir = *out;
+            std::filesystem::create_directories(dir);
+            if (*experiment == "alignment") {
+              std::vector<Panel> panels;
+              const char* colours[] = {"#1f4e9c", "#c0392b", "#2a9d3f", "#8e44ad"};
+              for (const SweepAxis& sw : s.sweeps) {
+                Panel p{sw.axis, sw.angular() ? "offset (deg)" : "offset (mm)", "success %", 0, 100, {}};
+                for (std::size_t e = 0; e < runs.size(); ++e) {
+                  Series ser{runs[e].name, colours[e % 4], {}, {}};
+                  std::vector<std::size_t> idx;
+                  for (std::size_t i = 0; i < samples.size(); ++i)
+                    if (samples[i].axis == sw.axis) idx.push_back(i);
+                  for (std::size_t k = 0; k < idx.size(); ++k) {
+                    int n = 0, ok = 0;
+                    for (std::size_t q = k >= 5 ? k - 5 : 0; q <= std::min(idx.size() - 1, k + 5); ++q, ++n)
+                      ok += runs[e].records[idx[q]].outcome == Outcome::Success;
+                    ser.x.push_back(samples[idx[k]].offset);
+                    ser.y.push_back(100.0 * ok / n);
+                  }
+                  p.series.push_back(ser);
+                }
+                panels.push_back(p);
+              }
+              write_svg_and_png((dir / "compare.svg").string(), svg_plot(s.name + ": success rate against offset, per engine", panels));
+            }
+            write_file_atomic(dir / "compare.json", j.dump(2) + "\n");
+            write_file_atomic(dir / "report.md", md.str());
+            std::cout << md.str();
+            return kExitOk;
+          }};
+}
+
+}  // namespace ff::cli

@@ -1,0 +1,93 @@
+#include "fingerforge/physics_checks.hpp"
+
+#include <cmath>
+
+namespace ff {
+namespace {
+
+constexpr double kG = 9.81, kMu = 0.4, kSide = 0.03, kMass = 0.05, kDt = 0.001;
+
+std::shared_ptr<const CollisionGeometry> box(const Vec3& half, const Pose& X = Pose::Identity()) {
+  auto g = std::make_shared<CollisionGeometry>();
+  g->boxes.push_back({X, half});
+  return g;
+}
+
+// A slab tilted by theta about y with its top face through the origin, and the cube on it
+// (or, without the slab, the cube alone in free fall).
+WorldDesc scene(double theta, bool slab, const std::map<std::string, std::string>& settings) {
+  WorldDesc d;
+  d.time_step_s = kDt;
+  d.gravity_W = Vec3(0, 0, -kG);
+  d.material = {kMu, kMu, kMu, 0};
+  d.settings = settings;
+  const Mat3 R = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
+  BodyDesc f;
+  f.name = "fixture";
+  f.role = BodyRole::Fixture;
+  f.dynamic = false;
+  f.X_WB.linear() = R;
+  Pose X_slab = Pose::Identity();
+  X_slab.translation() = Vec3(0, 0, -0.01);
+  f.geometry = slab ? box(Vec3(0.5, 0.1, 0.01), X_slab) : std::make_shared<const CollisionGeometry>();
+  d.bodies.push_back(f);
+  BodyDesc c;
+  c.name = "object";
+  c.mass_kg = kMass;
+  c.I_Bcm = Mat3::Identity() * kMass * kSide * kSide / 6;
+  c.X_WB.linear() = R;
+  c.X_WB.translation() = R * Vec3(0.2, 0, kSide / 2);
+  c.geometry = box(Vec3::Constant(kSide / 2));
+  d.bodies.push_back(c);
+  return d;
+}
+
+struct Run {
+  Vec3 displacement;
+  double max_depth = 0;
+};
+Run run(const Engine& e, const WorldDesc& d, double seconds) {
+  auto w = e.build(d);
+  const Vec3 p0 = w->body_state(1).X_WB.translation();
+  Run r;
+  for (int i = 0; i < std::lround(seconds / kDt); ++i) {
+    w->step();
+    if (i > 100)
+      for (const Contact& c : w->contacts()) r.max_depth = std::max(r.max_depth, c.depth_m);
+  }
+  r.displacement = w->body_state(1).X_WB.translation() - p0;
+  return r;
+}
+
+}  // namespace
+
+std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<std::string, std::string>& settings) {
+  std::vector<PhysicsCheck> out;
+  const double theta_star = std::atan(kMu), three = 3 * 3.14159265358979323846 / 180;
+  {
+    const Run r = run(engine, scene(0, true, settings), 1.0);
+    out.push_back({"rest 1 s: drift", r.displacement.norm() * 1e3, 0, 1.0, "mm"});
+    out.push_back({"rest: penetration", r.max_depth * 1e3, 0, 0.5, "mm"});
+  }
+  {
+    const double th = theta_star - three;
+    const Run r = run(engine, scene(th, true, settings), 1.0);
+    out.push_back({"incline θ*−3° (18.8°) 1 s: slide", r.displacement.norm() * 1e3, 0, 1.0, "mm"});
+  }
+  {
+    const double th = theta_star + three, T = 1.0;
+    const Run r = run(engine, scene(th, true, settings), T);
+    const double a_exp = kG * (std::sin(th) - kMu * std::cos(th));
+    const double a = 2 * r.displacement.norm() / (T * T);
+    out.push_back({"incline θ*+3° (24.8°): acceleration", a, a_exp, 0.15 * a_exp, "m/s²"});
+  }
+  {
+    const double T = 0.5;
+    const Run r = run(engine, scene(0, false, settings), T);
+    const double drop = -r.displacement.z(), exp = 0.5 * kG * T * T;
+    out.push_back({"free fall 0.5 s: drop", drop * 1e3, exp * 1e3, 0.01 * exp * 1e3, "mm"});
+  }
+  return out;
+}
+
+}  // namespace ff
