@@ -5,6 +5,10 @@
 //   fingerforge-bench grasps   wall ms per grasp and steps per second, nominal grasps of every
 //                              scenario and every engine, base and generated fingers
 //   fingerforge-bench ifm      IFM generation time against object mesh size (1k … 100k triangles)
+//   fingerforge-bench perturbed per engine, perturbed bracket and heatshield grasps with IFM fingers
+//   fingerforge-bench overhead  the whole protocol against the engine stepping the same world alone
+//   fingerforge-bench parallel  a 200-grasp batch on 2 threads against 1
+//   fingerforge-bench meshsize  time per grasp against the object's triangle count
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,6 +19,7 @@
 
 #include "fingerforge/finger_design.hpp"
 #include "fingerforge/grasp.hpp"
+#include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/registry.hpp"
 
@@ -98,6 +103,117 @@ TriMesh sphere(double r, int triangles) {
   return m;
 }
 
+GraspSimulator make_sim(const Engine& engine, const Scenario& s, const TriMesh& object, bool ifm) {
+  FingerPair fingers = base_fingers(s);
+  if (ifm) fingers = generate_fingers(load_finger_method(Registry::global(), s, "ifm"), s, object, {}).pair;
+  return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, fingers, &object)), {});
+}
+
+int bench_perturbed(int n) {
+  std::printf("%-10s %-6s %8s %10s %10s %12s\n", "scenario", "engine", "grasps", "median_ms", "p90_ms", "steps_per_s");
+  for (const char* name : {"bracket", "heatshield"}) {
+    Scenario s = load_scenario(scenario_file(name));
+    const TriMesh object = load_solid(s.object.mesh, "object");
+    s.quality.evaluation.grasps = n;
+    std::vector<Pose> grasps;
+    for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
+    for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+      const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+      const GraspSimulator sim = make_sim(*engine, s, object, true);
+      sim.nominal_record();
+      std::vector<double> wall;
+      long steps = 0;
+      double total = 0;
+      for (const auto& r : sim.run_batch(grasps, 1)) {
+        wall.push_back(r.wall_ms);
+        steps += r.steps;
+        total += r.wall_ms;
+      }
+      std::printf("%-10s %-6s %8d %10.1f %10.1f %12.0f\n", name, e.c_str(), n, median(wall), p90(wall), steps / (total / 1e3));
+    }
+  }
+  return 0;
+}
+
+// The protocol's wall time against stepping the same world the same number of steps with the
+// fingers closing and nothing else (no checks, no contacts read, no classification).
+int bench_overhead(int repeats) {
+  std::printf("%-10s %-6s %12s %12s %8s\n", "scenario", "engine", "protocol_ms", "stepping_ms", "ratio");
+  for (const char* name : {"cube", "bracket"}) {
+    const Scenario s = load_scenario(scenario_file(name));
+    const TriMesh object = load_solid(s.object.mesh, "object");
+    for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+      const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+      const GraspSimulator sim = make_sim(*engine, s, object, false);
+      sim.nominal_record();
+      std::vector<double> proto, raw;
+      for (int i = 0; i < repeats; ++i) {
+        const GraspRecord r = sim.run(s.X_OT_nominal);
+        proto.push_back(r.wall_ms);
+        const WorldDesc d = sim.initial_world(s.X_OT_nominal);
+        const auto t0 = Clock::now();
+        auto w = engine->build(d);
+        w->set_finger_motor(s.protocol.close_speed_m_s, s.gripper.force_N);
+        for (long k = 0; k < r.steps; ++k) w->step();
+        raw.push_back(ms_since(t0));
+      }
+      std::printf("%-10s %-6s %12.1f %12.1f %8.3f\n", name, e.c_str(), median(proto), median(raw), median(proto) / median(raw));
+    }
+  }
+  return 0;
+}
+
+int bench_parallel(int n) {
+  Scenario s = load_scenario(scenario_file("bracket"));
+  const TriMesh object = load_solid(s.object.mesh, "object");
+  s.quality.evaluation.grasps = n;
+  std::vector<Pose> grasps;
+  for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
+  std::printf("%-6s %8s %10s %10s %8s %10s\n", "engine", "grasps", "1T_s", "2T_s", "speedup", "identical");
+  for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+    const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+    const GraspSimulator sim = make_sim(*engine, s, object, false);
+    sim.nominal_record();
+    auto t0 = Clock::now();
+    const auto a = sim.run_batch(grasps, 1);
+    const double t1 = ms_since(t0) / 1e3;
+    t0 = Clock::now();
+    const auto b = sim.run_batch(grasps, 2);
+    const double t2 = ms_since(t0) / 1e3;
+    bool same = true;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      same &= a[i].outcome == b[i].outcome && a[i].steps == b[i].steps && a[i].X_TO_final.matrix() == b[i].X_TO_final.matrix();
+    std::printf("%-6s %8d %10.2f %10.2f %8.2f %10s\n", e.c_str(), n, t1, t2, t1 / t2, same ? "yes" : "NO");
+  }
+  return 0;
+}
+
+TriMesh sphere(double r, int triangles);
+
+// The cube scenario with spheres of growing triangle count in place of the cube.
+int bench_meshsize(int repeats) {
+  Scenario s = load_scenario(scenario_file("cube"));
+  std::printf("%-6s %10s %12s %10s\n", "engine", "triangles", "compile_ms", "grasp_ms");
+  for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+    const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+    for (int tris : {1000, 10000, 100000}) {
+      TriMesh obj = sphere(0.015, tris);
+      Pose X = Pose::Identity();
+      X.translation() = Vec3(0, 0, 0.015);
+      transform(obj, X);
+      const auto t0 = Clock::now();
+      const auto model = std::make_shared<const GraspModel>(compile_model(s, base_fingers(s), &obj));
+      const double compile = ms_since(t0);
+      const GraspSimulator sim(*engine, model, {});
+      sim.nominal_record();
+      std::vector<double> wall;
+      for (int i = 0; i < repeats; ++i) wall.push_back(sim.run(s.X_OT_nominal).wall_ms);
+      std::printf("%-6s %10zu %12.1f %10.1f\n", e.c_str(), obj.triangle_count(), compile, median(wall));
+    }
+  }
+  return 0;
+}
+
 int bench_ifm(int repeats) {
   // The cube scenario's fingers and grasp with a 30 mm sphere standing in for the cube.
   Scenario s = load_scenario(scenario_file("cube"));
@@ -128,6 +244,14 @@ int main(int argc, char** argv) {
     if (what == "grasps" || what == "all") bench_grasps(repeats);
     if (what == "all") std::printf("\n");
     if (what == "ifm" || what == "all") bench_ifm(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "perturbed" || what == "all") bench_perturbed(20);
+    if (what == "all") std::printf("\n");
+    if (what == "overhead" || what == "all") bench_overhead(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "parallel" || what == "all") bench_parallel(200);
+    if (what == "all") std::printf("\n");
+    if (what == "meshsize" || what == "all") bench_meshsize(repeats);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fingerforge-bench: %s\n", e.what());
     return 1;
