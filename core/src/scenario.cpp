@@ -108,8 +108,28 @@ PerturbationSpec read_perturbation(Fields f, PerturbationSpec d) {
   return d;
 }
 
+// Offset of the first byte that is not part of valid UTF-8 (or a NUL), or npos. urdfdom parses
+// with TinyXML 2.6, which reads past the end of its buffer on some invalid UTF-8 lead bytes
+// (found by tests/fuzz/run, fuzz_urdf): such files are refused before they reach it.
+std::size_t invalid_utf8_at(const std::string& s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    int n = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    if (c == 0 || n < 0 || (n == 1 && c < 0xC2) || (n == 3 && c > 0xF4)) return i;
+    if (i + n >= s.size() + (n == 0 ? 1 : 0) && n > 0) return i;
+    for (int k = 1; k <= n; ++k)
+      if ((static_cast<unsigned char>(s[i + k]) & 0xC0) != 0x80) return i;
+    i += static_cast<std::size_t>(n) + 1;
+  }
+  return std::string::npos;
+}
+
 void read_urdf(Fields& gf, GripperSpec& g) {
   const std::string text = read_file(g.urdf);
+  if (const std::size_t bad = invalid_utf8_at(text); bad != std::string::npos)
+    gf.fail_key("urdf", g.urdf.string() + " is not valid URDF: byte " + std::to_string(bad) +
+                            " is not valid UTF-8 text (expected an XML file)");
   urdf::ModelInterfaceSharedPtr model;
   try {
     model = urdf::parseURDF(text);

@@ -195,3 +195,23 @@ TEST(Scenario, NonScalarKeysAreRefusedWithTheirLocation) {
   EXPECT_THROW(parse_scenario("- a\n- b\n", "list.yaml"), InputError);
   EXPECT_THROW(parse_scenario("just text", "scalar.yaml"), InputError);
 }
+
+// Found by tests/fuzz/run (fuzz_urdf): invalid UTF-8 in a URDF made TinyXML (inside urdfdom)
+// read past its buffer. Such files are refused before parsing.
+TEST(Scenario, UrdfWithInvalidUtf8IsRefused) {
+  test::TempDir dir;
+  std::string urdf = read(test::source_dir() / "scenarios/common/parallel_gripper.urdf");
+  urdf.replace(urdf.find("<link ") + 6, 0, std::string(20, '\xff'));
+  test::write_text(dir / "g.urdf", urdf);
+  std::string text = read(test::scenario("cube"));
+  text.replace(text.find("../common/parallel_gripper.urdf"), 31, (dir / "g.urdf").string());
+  test::write_text(dir / "cube.scad", read(test::source_dir() / "scenarios/cube/cube.scad"));
+  test::write_text(dir / "plate.scad", read(test::source_dir() / "scenarios/common/plate.scad"));
+  text.replace(text.find("../common/plate.scad"), 20, (dir / "plate.scad").string());
+  try {
+    parse_scenario(text, dir / "scenario.yaml");
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not valid UTF-8"), std::string::npos) << e.what();
+  }
+}
