@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "fingerforge/error.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
@@ -83,14 +84,9 @@ Pose parse_offset(const std::string& text) {
     if (term.empty()) continue;
     const auto eq = term.find('=');
     const std::string key = term.substr(0, eq);
-    double v = 0;
-    std::size_t used = 0;
-    try {
-      v = std::stod(term.substr(eq + 1), &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (eq == std::string::npos || used == 0 || used != term.size() - eq - 1)
+    const std::optional<double> parsed = eq == std::string::npos ? std::nullopt : parse_number(term.substr(eq + 1));
+    const double v = parsed.value_or(0);
+    if (!parsed)
       throw InputError("--offset '" + term + "': axis=value expected, axis one of x y z (mm) thx thy thz (deg)");
     if (key == "x") p.x() = v * kMmToM;
     else if (key == "y") p.y() = v * kMmToM;

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "fingerforge/error.hpp"
+#include "fingerforge/number_text.hpp"
 
 namespace ff {
 namespace {
@@ -74,16 +75,9 @@ ParamValues parse_param_terms(const std::vector<std::string>& terms) {
     const auto eq = t.find('=');
     if (eq == std::string::npos || eq == 0) throw InputError("--param '" + t + "': expected name=value, e.g. cutdepth=4.5");
     const std::string value = t.substr(eq + 1);
-    std::size_t used = 0;
-    double v = 0;
-    try {
-      v = std::stod(value, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != value.size())
-      throw InputError("--param '" + t + "': '" + value + "' is not a number (units are the parameter's own: mm or deg)");
-    out[t.substr(0, eq)] = v;
+    const std::optional<double> v = parse_number(value);
+    if (!v) throw InputError("--param '" + t + "': '" + value + "' is not a number (units are the parameter's own: mm or deg)");
+    out[t.substr(0, eq)] = *v;
   }
   return out;
 }

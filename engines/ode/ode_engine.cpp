@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "fingerforge/engine_api.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/plugin_api.hpp"
 
 namespace {
@@ -42,19 +43,7 @@ struct Settings {
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
-      auto num = [&](double lo, double hi) {
-        std::size_t used = 0;
-        double x = 0;
-        try {
-          x = std::stod(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || !(x >= lo && x <= hi))
-          throw std::invalid_argument("settings." + k + ": '" + v + "' is not a number in [" + std::to_string(lo) + ", " +
-                                      std::to_string(hi) + "]");
-        return x;
-      };
+      auto num = [&](double lo, double hi) { return setting_number(k, v, lo, hi); };
       if (k == "erp") erp = num(0, 1);
       else if (k == "cfm") cfm = num(0, 1);
       else if (k == "contact_erp") contact_erp = num(0, 1);

@@ -83,16 +83,20 @@ TEST(Printability, MinWallOfABlockAndOfASlottedBlock) {
   EXPECT_NEAR(min_wall_along_x(make_cylinder_mesh(0.005, 0.05, 64), 0.0005), 0.010 * std::sqrt(1 - 0.9 * 0.9), 0.002);
 }
 
-TEST(PfoOpenscad, BracketAndHeatshieldAtStartAndBoundsArePrintable) {
+// Both paper scenarios, one method: the start values, every parameter at its minimum, and
+// every parameter at its maximum give printable fingers.
+void expect_printable_at_start_and_bounds(const std::string& method) {
   for (const char* name : {"bracket", "heatshield"}) {
-    Case u = setup(test::scenario(name), "pfo");
+    Case u = setup(test::scenario(name), method);
     for (int which = 0; which < 3; ++which) {
       const ParamValues v = which == 0 ? ParamValues{} : at_bound(u.method.params, which == 2);
       const GeneratedFingers g = generate_fingers(u.method, u.s, u.object, v);
-      expect_printable(g, std::string(name) + " pfo case " + std::to_string(which));
+      expect_printable(g, std::string(name) + " " + method + " case " + std::to_string(which));
     }
   }
 }
+
+TEST(PfoOpenscad, BracketAndHeatshieldAtStartAndBoundsArePrintable) { expect_printable_at_start_and_bounds("pfo"); }
 
 TEST(PfoOpenscad, ParametersReachTheScript) {
   Case u = setup(test::scenario("bracket"), "pfo");
@@ -128,16 +132,7 @@ TEST(PfoOpenscad, FailingAndHangingScriptsAreRefusedNamingTheScript) {
   }
 }
 
-TEST(IfmImprint, BracketAndHeatshieldAtStartAndBoundsArePrintable) {
-  for (const char* name : {"bracket", "heatshield"}) {
-    Case u = setup(test::scenario(name), "ifm");
-    for (int which = 0; which < 3; ++which) {
-      const ParamValues v = which == 0 ? ParamValues{} : at_bound(u.method.params, which == 2);
-      const GeneratedFingers g = generate_fingers(u.method, u.s, u.object, v);
-      expect_printable(g, std::string(name) + " ifm case " + std::to_string(which));
-    }
-  }
-}
+TEST(IfmImprint, BracketAndHeatshieldAtStartAndBoundsArePrintable) { expect_printable_at_start_and_bounds("ifm"); }
 
 // The cube scenario: a 30 mm cube between 10 × 20 × 50 mm blocks, open gap 40 mm, so each
 // finger touches after 5 mm; the tips sit 10 mm above the cube's base, so the cube covers the

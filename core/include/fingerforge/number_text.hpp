@@ -1,0 +1,32 @@
+// Numbers written as text (engine settings, --param, --offset): the whole text must be one
+// finite number, or it is not a number. Header-only and C++17, for plugins too.
+#pragma once
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace ff {
+
+inline std::optional<double> parse_number(const std::string& text) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// An engine setting's value in [lo, hi]; std::invalid_argument naming the key otherwise.
+inline double setting_number(const std::string& key, const std::string& value, double lo, double hi) {
+  const std::optional<double> v = parse_number(value);
+  if (!v || !(*v >= lo && *v <= hi))
+    throw std::invalid_argument("settings." + key + ": '" + value + "' is not a number in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  return *v;
+}
+
+}  // namespace ff
