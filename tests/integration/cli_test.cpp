@@ -428,3 +428,26 @@ TEST(Cli, CompareWritesPairwiseAgreementAndPoseDifferences) {
   EXPECT_NE(read(dir / "report.md").find("ode vs bullet"), std::string::npos);
   EXPECT_EQ(run("compare " + scen("cube") + " --engines ode,nosuch -o " + (dir / "x").string()).code, 2);
 }
+
+// kill -9 in the middle of align: no output file is left half-written (each is written whole
+// and renamed), and running it again gives the same results as a run that was not killed.
+TEST(Cli, AlignKilledLeavesNothingPartialAndRerunsToTheSameResult) {
+  ff::test::TempDir dir;
+  const auto killed = dir / "killed", whole = dir / "whole";
+  const std::string args = "align " + scen("bracket") + " --method pfo --every 10 -o ";
+  const std::string cmd = std::string(FF_BINARY_DIR) + "/fingerforge " + args + killed.string() + " >/dev/null 2>&1 & echo $!";
+  FILE* p = popen(cmd.c_str(), "r");
+  int pid = 0;
+  ASSERT_EQ(fscanf(p, "%d", &pid), 1);
+  pclose(p);
+  usleep(2500000);  // the sweeps of 130 grasps take several seconds
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  usleep(200000);
+  for (const char* f : {"grasps.csv", "summary.json", "table.md", "alignment.svg"})
+    EXPECT_FALSE(std::filesystem::exists(killed / f)) << f << " written before the sweeps finished";
+  if (std::filesystem::exists(killed))
+    for (const auto& e : std::filesystem::directory_iterator(killed)) ADD_FAILURE() << "left behind: " << e.path();
+  ASSERT_EQ(run(args + killed.string()).code, 0);
+  ASSERT_EQ(run(args + whole.string()).code, 0);
+  EXPECT_EQ(read(killed / "grasps.csv"), read(whole / "grasps.csv"));
+}
