@@ -238,6 +238,7 @@ int bench_ifm(int repeats) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line as soon as it is measured, also into a pipe
   const std::string what = argc > 1 ? argv[1] : "all";
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
   try {
