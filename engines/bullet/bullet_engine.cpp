@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "fingerforge/engine_api.hpp"
+#include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/plugin_api.hpp"
 
@@ -268,18 +269,17 @@ class BulletWorld final : public World {
 
   void drive_fingers() {
     const double qL = finger_position(0), qR = finger_position(1);
-    const double e = qL - qR;
-    slider_[0]->setTargetLinMotorVelocity(motor_speed_ - set_.coupling_gain * e / 2);
-    slider_[1]->setTargetLinMotorVelocity(motor_speed_ + set_.coupling_gain * e / 2);
-    slider_[0]->setMaxLinMotorForce(motor_force_);
-    slider_[1]->setMaxLinMotorForce(motor_force_);
-    // the rack: a spring-damper on q_L − q_R (see the ODE engine)
-    const double ed = (qL - last_q_[0]) / desc_.time_step_s - (qR - last_q_[1]) / desc_.time_step_s;
+    const double dt = desc_.time_step_s;
+    const RackDrive r = rack_drive(motor_speed_, set_.coupling_gain, set_.coupling_stiffness, set_.coupling_damping, qL, qR,
+                                   (qL - last_q_[0]) / dt, (qR - last_q_[1]) / dt);
     last_q_[0] = qL;
     last_q_[1] = qR;
-    const double f = -set_.coupling_stiffness * e - set_.coupling_damping * ed;
-    bodies_[desc_.finger_left]->applyCentralForce(bt(Vec3(axis_W_ * f)));
-    bodies_[desc_.finger_right]->applyCentralForce(bt(Vec3(axis_W_ * f)));
+    slider_[0]->setTargetLinMotorVelocity(r.v_left);
+    slider_[1]->setTargetLinMotorVelocity(r.v_right);
+    slider_[0]->setMaxLinMotorForce(motor_force_);
+    slider_[1]->setMaxLinMotorForce(motor_force_);
+    bodies_[desc_.finger_left]->applyCentralForce(bt(Vec3(axis_W_ * r.force_N)));
+    bodies_[desc_.finger_right]->applyCentralForce(bt(Vec3(axis_W_ * r.force_N)));
   }
 
   void read_contacts() {

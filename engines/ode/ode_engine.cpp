@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "fingerforge/engine_api.hpp"
+#include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/plugin_api.hpp"
 
@@ -253,24 +254,18 @@ class OdeWorld final : public World {
   }
 
   void drive_fingers() {
-    // One closing DOF: each finger's motor target is the common speed corrected by how far it
-    // is ahead of the other, so the two stay symmetric (the rack of a real parallel gripper).
-    const double qL = finger_position(0), qR = finger_position(1);
-    const double e = qL - qR;
-    const double vL = motor_speed_ - set_.coupling_gain * e / 2, vR = motor_speed_ + set_.coupling_gain * e / 2;
-    dJointSetSliderParam(slider_[0], dParamVel, vL);
+    // The rack (fingerforge/finger_coupling.hpp); its force pushes the leading finger back and
+    // the lagging one on, with the base taking the reaction.
+    const RackDrive r = rack_drive(motor_speed_, set_.coupling_gain, set_.coupling_stiffness, set_.coupling_damping,
+                                   finger_position(0), finger_position(1), dJointGetSliderPositionRate(slider_[0]),
+                                   dJointGetSliderPositionRate(slider_[1]));
+    dJointSetSliderParam(slider_[0], dParamVel, r.v_left);
     dJointSetSliderParam(slider_[0], dParamFMax, motor_force_);
-    dJointSetSliderParam(slider_[1], dParamVel, vR);
+    dJointSetSliderParam(slider_[1], dParamVel, r.v_right);
     dJointSetSliderParam(slider_[1], dParamFMax, motor_force_);
-    // Once both motors saturate against the object the velocity feedback no longer acts, and
-    // fingers and object could drift along the closing axis together. The rack that couples a
-    // real gripper's fingers resists that with internal forces: here a stiff spring-damper on
-    // q_L − q_R, pushing the leading finger back and the lagging one on (reaction: the base).
-    const double ed = dJointGetSliderPositionRate(slider_[0]) - dJointGetSliderPositionRate(slider_[1]);
-    const double f = -set_.coupling_stiffness * e - set_.coupling_damping * ed;
-    const Vec3 fL = axis_W_ * f, fR = -axis_W_ * -f;
-    dBodyAddForce(bodies_[desc_.finger_left], fL.x(), fL.y(), fL.z());
-    dBodyAddForce(bodies_[desc_.finger_right], fR.x(), fR.y(), fR.z());
+    const Vec3 f = axis_W_ * r.force_N;
+    dBodyAddForce(bodies_[desc_.finger_left], f.x(), f.y(), f.z());
+    dBodyAddForce(bodies_[desc_.finger_right], f.x(), f.y(), f.z());
   }
 
   BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
