@@ -22,13 +22,13 @@ std::uint64_t fnv1a(std::string_view s, std::uint64_t h = 1469598103934665603ULL
   return h;
 }
 
-std::string format_define(double v) {
+}  // namespace
+
+std::string scad_number(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
 }
-
-}  // namespace
 
 std::filesystem::path cache_dir() {
   if (const char* d = std::getenv("FINGERFORGE_CACHE"); d && *d) return d;
@@ -53,7 +53,7 @@ const std::string& openscad_version() {
 std::filesystem::path render_scad(const std::filesystem::path& script, const std::map<std::string, double>& numbers,
                                   double timeout_s) {
   std::map<std::string, std::string> defines;
-  for (const auto& [k, v] : numbers) defines[k] = format_define(v);
+  for (const auto& [k, v] : numbers) defines[k] = scad_number(v);
   return render_scad_expr(script, defines, timeout_s);
 }
 
@@ -94,7 +94,7 @@ std::filesystem::path render_scad_expr(const std::filesystem::path& script, cons
   auto tail = [](const std::string& s) { return s.size() > 2000 ? "…" + s.substr(s.size() - 2000) : s; };
   if (r.timed_out) {
     std::filesystem::remove(tmp, ec);
-    throw RuntimeError(script.string() + ": openscad did not finish within " + format_define(timeout_s) +
+    throw RuntimeError(script.string() + ": openscad did not finish within " + scad_number(timeout_s) +
                        " s and was stopped; stderr:\n" + tail(r.err));
   }
   if (r.exit_code != 0 || !std::filesystem::exists(tmp) || std::filesystem::file_size(tmp, ec) == 0) {

@@ -21,6 +21,8 @@ std::filesystem::path render_scad(const std::filesystem::path& script, const std
 /// with scad_string), e.g. {"finger", scad_string("left")}.
 std::filesystem::path render_scad_expr(const std::filesystem::path& script, const std::map<std::string, std::string>& defines,
                                        double timeout_s = 120.0);
+/// An OpenSCAD number literal that reads back as exactly v (17 significant digits).
+std::string scad_number(double v);
 /// An OpenSCAD string literal for `text`, quotes and backslashes escaped.
 std::string scad_string(const std::string& text);
 

@@ -26,11 +26,7 @@ class PfoOpenscad final : public ff::FingerGenerator {
     ff::FingerPair pair;
     for (ff::Side side : {ff::Side::Left, ff::Side::Right}) {
       std::map<std::string, std::string> defines;
-      for (const auto& [k, v] : req.values) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, "%.17g", v);
-        defines[k] = buf;
-      }
+      for (const auto& [k, v] : req.values) defines[k] = ff::scad_number(v);
       defines["finger"] = ff::scad_string(ff::to_string(side));
       ff::TriMesh mesh;
       try {
