@@ -89,7 +89,7 @@ Command add_compare_command(CLI::App& app) {
               r.records = sim.run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
               r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
               progress.finish();
-              r.checks = analytic_checks(*engine, settings);
+              r.checks = analytic_checks(*engine, settings, Registry::global().require(PluginKind::Engine, name).has("stiction"));
               runs.push_back(std::move(r));
             }
 

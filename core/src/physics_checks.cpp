@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fingerforge/number_text.hpp"
+
 namespace ff {
 namespace {
 
@@ -61,7 +63,8 @@ Run run(const Engine& e, const WorldDesc& d, double seconds) {
 
 }  // namespace
 
-std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<std::string, std::string>& settings) {
+std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<std::string, std::string>& settings,
+                                          bool stiction) {
   std::vector<PhysicsCheck> out;
   const double theta_star = std::atan(kMu), three = 3 * 3.14159265358979323846 / 180;
   {
@@ -69,10 +72,21 @@ std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<s
     out.push_back({"rest 1 s: drift", r.displacement.norm() * 1e3, 0, 1.0, "mm"});
     out.push_back({"rest: penetration", r.max_depth * 1e3, 0, 0.5, "mm"});
   }
-  {
+  if (stiction) {
     const double th = theta_star - three;
     const Run r = run(engine, scene(th, true, settings), 1.0);
     out.push_back({"incline θ*−3° (18.8°) 1 s: slide", r.displacement.norm() * 1e3, 0, 1.0, "mm"});
+  } else {
+    // Regularized friction creeps at v = vt·tanθ/μ (μ·N·v/vt balancing the slope), measured
+    // between 0.5 s and 1 s, after the transient.
+    const double th = theta_star - three;
+    auto all = engine.default_settings();
+    for (const auto& [k, v] : settings) all[k] = v;
+    const auto it = all.find("transition_velocity_mm_s");
+    const double vt = it == all.end() ? 0 : parse_number(it->second).value_or(0) * 1e-3;
+    const Run a = run(engine, scene(th, true, settings), 0.5), b = run(engine, scene(th, true, settings), 1.0);
+    const double v = (b.displacement.norm() - a.displacement.norm()) / 0.5, v_exp = vt * std::tan(th) / kMu;
+    out.push_back({"incline θ*−3° (18.8°): creep speed vt·tanθ/μ", v * 1e3, v_exp * 1e3, 0.3 * v_exp * 1e3, "mm/s"});
   }
   {
     const double th = theta_star + three, T = 1.0;

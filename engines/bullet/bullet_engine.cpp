@@ -339,7 +339,7 @@ class BulletEngine final : public Engine {
   std::unique_ptr<World> build(const WorldDesc& d) const override { return std::make_unique<BulletWorld>(d); }
 };
 
-const char* const kCaps[] = {"box-parts", "multi-point-manifold", "double-precision", nullptr};
+const char* const kCaps[] = {"box-parts", "multi-point-manifold", "double-precision", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 
 #include "fingerforge/collision.hpp"
@@ -68,15 +69,23 @@ WorldDesc incline(double theta, double mu) {
   return d;
 }
 
-// Displacement of the cube along the slope (downhill positive) after `seconds`.
-double slide(const Engine& e, double theta, double mu, double seconds) {
-  auto w = e.build(incline(theta, mu));
+// Displacements of the cube along the slope (downhill positive) at each of `times_s`.
+std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vector<double> times_s,
+                             std::map<std::string, std::string> settings = {}) {
+  WorldDesc d = incline(theta, mu);
+  d.settings = std::move(settings);
+  auto w = e.build(d);
   const Vec3 p0 = w->body_state(1).X_WB.translation();
-  for (int i = 0; i < std::lround(seconds / 0.001); ++i) w->step();
-  const Vec3 p1 = w->body_state(1).X_WB.translation();
   const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
-  return (p1 - p0).dot(downhill);
+  std::vector<double> out;
+  long steps = 0;
+  for (double t : times_s) {
+    for (; steps < std::lround(t / 0.001); ++steps) w->step();
+    out.push_back((w->body_state(1).X_WB.translation() - p0).dot(downhill));
+  }
+  return out;
 }
+double slide(const Engine& e, double theta, double mu, double seconds) { return slide_at(e, theta, mu, {seconds})[0]; }
 
 }  // namespace
 
@@ -97,7 +106,23 @@ TEST_P(EnginePhysics, BoxRestsOnFixture) {
 TEST_P(EnginePhysics, InclineHoldsBelowFrictionAngle) {
   const double mu = 0.4, theta_star = std::atan(mu);
   const double theta = theta_star - 3 * std::numbers::pi / 180;
-  EXPECT_LT(std::abs(slide(*engine_, theta, mu, 1.0)), 0.001);
+  const PluginInfo* info = Registry::global().find(PluginKind::Engine, GetParam());
+  if (info->has("stiction")) {
+    EXPECT_LT(std::abs(slide(*engine_, theta, mu, 1.0)), 0.001);
+    return;
+  }
+  // Regularized friction (capability "regularized-friction"): below the transition velocity
+  // vt the friction force is μ·N·v/vt, so the block creeps at the speed where that balances
+  // the slope, v = vt·tanθ/μ. Stated for two transition velocities: the creep must follow vt.
+  ASSERT_TRUE(info->has("regularized-friction")) << "an engine without stiction must declare regularized friction";
+  for (double vt_mm_s : {10.0, 5.0}) {
+    SCOPED_TRACE(vt_mm_s);
+    const auto s = slide_at(*engine_, theta, mu, {0.5, 1.0}, {{"transition_velocity_mm_s", std::to_string(vt_mm_s)}});
+    const double v_expected = vt_mm_s * 1e-3 * std::tan(theta) / mu;
+    const double v_measured = (s[1] - s[0]) / 0.5;  // after the first half second's transient
+    EXPECT_NEAR(v_measured, v_expected, 0.3 * v_expected) << "crept " << s[1] * 1e3 << " mm in 1 s";
+    EXPECT_LT(s[1], 2 * v_expected * 1.0);
+  }
 }
 
 TEST_P(EnginePhysics, InclineSlidesAboveFrictionAngleWithCoulombAcceleration) {

@@ -18,7 +18,10 @@ struct PhysicsCheck {
   bool pass() const { return std::abs(measured - expected) <= tolerance; }
 };
 
-/// 50 g, 30 mm cube, μ = 0.4, 1 ms steps; engine settings as given.
-std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<std::string, std::string>& settings = {});
+/// 50 g, 30 mm cube, μ = 0.4, 1 ms steps; engine settings as given. An engine without
+/// stiction (regularized friction, setting transition_velocity_mm_s) is held to its predicted
+/// creep speed below the friction angle instead of to standing still.
+std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<std::string, std::string>& settings = {},
+                                          bool stiction = true);
 
 }  // namespace ff

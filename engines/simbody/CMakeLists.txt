@@ -1,0 +1,7 @@
+# Simbody 3.7 from libsimbody-dev, through its CMake config (its simbody.pc forces C++11).
+# Simbody.h does not compile as C++20 (ambiguous operator==): this plugin is built as C++17.
+find_package(Simbody CONFIG REQUIRED)
+ff_add_plugin(ff-engine-simbody simbody_engine.cpp)
+set_target_properties(ff-engine-simbody PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+target_include_directories(ff-engine-simbody SYSTEM PRIVATE ${Simbody_INCLUDE_DIR})
+target_link_libraries(ff-engine-simbody PRIVATE SimTKsimbody SimTKmath SimTKcommon)
