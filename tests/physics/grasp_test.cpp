@@ -115,7 +115,10 @@ TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
   const Scenario s = load_scenario(test::scenario("cube"));
   const GraspSimulator sim = simulator(s);
   PerturbationSpec spec = s.quality.evaluation;
-  spec.grasps = 40;
+  // A compliant-contact engine takes seconds per grasp (docs/engines.md): a shorter batch
+  // still runs on both thread counts and must match grasp for grasp.
+  const bool slow = Registry::global().find(PluginKind::Engine, GetParam())->has("compliant-contact");
+  spec.grasps = slow ? 8 : 40;
   std::vector<Pose> grasps;
   for (const auto& g : perturbed_grasps(s.X_OT_nominal, spec, 99)) grasps.push_back(g.X_OT);
   const auto one = sim.run_batch(grasps, 1), two = sim.run_batch(grasps, 2);
@@ -125,7 +128,7 @@ TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
     EXPECT_TRUE(same(one[i], two[i])) << "grasp " << i;
     held += one[i].held();
   }
-  EXPECT_GT(held, 20);  // ±3 mm, ±8° on a 30 mm cube: most grasps hold
+  EXPECT_GT(2 * held, spec.grasps);  // ±3 mm, ±8° on a 30 mm cube: most grasps hold
 }
 
 TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {
