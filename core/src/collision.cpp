@@ -157,7 +157,7 @@ CollisionGeometry decompose_into_boxes(const TriMesh& mesh, double cell_m) {
   return out;
 }
 
-double box_penetration(const Pose& X_WA, const Vec3& ha, const Pose& X_WB, const Vec3& hb, Vec3* n_W) {
+double box_penetration(const Pose& X_WA, const Vec3& ha, const Pose& X_WB, const Vec3& hb) {
   const Mat3 A = X_WA.linear(), B = X_WB.linear();
   const Vec3 d = X_WB.translation() - X_WA.translation();
   double best = 1e300;
@@ -167,12 +167,7 @@ double box_penetration(const Pose& X_WA, const Vec3& ha, const Pose& X_WB, const
     axis /= len;
     const double ra = ha.x() * std::abs(A.col(0).dot(axis)) + ha.y() * std::abs(A.col(1).dot(axis)) + ha.z() * std::abs(A.col(2).dot(axis));
     const double rb = hb.x() * std::abs(B.col(0).dot(axis)) + hb.y() * std::abs(B.col(1).dot(axis)) + hb.z() * std::abs(B.col(2).dot(axis));
-    const double depth = ra + rb - std::abs(d.dot(axis));
-    if (depth < best) {
-      best = depth;
-      // into A from B: against the direction from A's centre to B's
-      if (n_W) *n_W = d.dot(axis) > 0 ? Vec3(-axis) : axis;
-    }
+    best = std::min(best, ra + rb - std::abs(d.dot(axis)));
   };
   for (int i = 0; i < 3; ++i) {
     test(A.col(i));

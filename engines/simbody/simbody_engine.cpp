@@ -22,7 +22,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "fingerforge/collision.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"

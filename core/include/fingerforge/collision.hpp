@@ -23,9 +23,8 @@ std::shared_ptr<const CollisionGeometry> cached_decomposition(const TriMesh& mes
 /// Penetration depth of two oriented boxes by the separating-axis test over all 15 axes
 /// (face normals of both and their edge cross products): > 0 overlapping by that much along
 /// the best axis, ≤ 0 separated. Engine-independent, so the "gripper starts inside something"
-/// check gives the same answer on every engine. n_W, if given, receives the best axis as a unit
-/// normal pointing into A from B (the direction to push A out of B).
-double box_penetration(const Pose& X_WA, const Vec3& half_a, const Pose& X_WB, const Vec3& half_b, Vec3* n_W = nullptr);
+/// check gives the same answer on every engine.
+double box_penetration(const Pose& X_WA, const Vec3& half_a, const Pose& X_WB, const Vec3& half_b);
 /// Deepest penetration between any part of geometry a (at X_WA) and any of b (at X_WB).
 double max_penetration(const CollisionGeometry& a, const Pose& X_WA, const CollisionGeometry& b, const Pose& X_WB);
 
