@@ -135,6 +135,21 @@ TEST_P(EnginePhysics, InclineSlidesAboveFrictionAngleWithCoulombAcceleration) {
   EXPECT_NEAR(a_measured, a_expected, 0.15 * a_expected) << "slid " << s * 1e3 << " mm";
 }
 
+TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
+  // Three different pair coefficients; only object–fixture acts on the block. (Simbody combines
+  // per-surface values, so this checks the engine's per-role solve as much as the table.)
+  const double mu = 0.4, theta = std::atan(mu) + 3 * std::numbers::pi / 180, t = 1.0;
+  WorldDesc d = incline(theta, mu);
+  d.material = {0.8, mu, 0.6, 0};
+  auto w = engine_->build(d);
+  const Vec3 p0 = w->body_state(1).X_WB.translation();
+  for (int i = 0; i < std::lround(t / 0.001); ++i) w->step();
+  const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
+  const double s = (w->body_state(1).X_WB.translation() - p0).dot(downhill);
+  const double a_expected = g * (std::sin(theta) - mu * std::cos(theta));
+  EXPECT_NEAR(2 * s / (t * t), a_expected, 0.15 * a_expected) << "slid " << s * 1e3 << " mm";
+}
+
 TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
   WorldDesc d;
   d.time_step_s = 0.001;
