@@ -311,10 +311,10 @@ class SimbodyWorld final : public ff::World {
   SimTK::Body::Rigid rigid(const ff::BodyDesc& bd, double fallback_mass) const {
     const double m = bd.mass_kg > 0 ? bd.mass_kg : fallback_mass;
     const SimTK::Vec3 c = to_simtk(bd.p_BBcm);
-    SimTK::Mat33 I;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) I(i, j) = bd.mass_kg > 0 ? bd.I_Bcm(i, j) : (i == j ? 1e-3 : 0);
-    return SimTK::Body::Rigid(SimTK::MassProperties(m, c, SimTK::Inertia(I).shiftFromMassCenter(c, m)));
+    const ff::Mat3 I = bd.mass_kg > 0 ? bd.I_Bcm : ff::Mat3(ff::Mat3::Identity() * 1e-3);
+    // the six-moment constructor (Inertia from a Mat33 trips GCC's -Warray-bounds inside Simbody's headers)
+    const SimTK::Inertia I_cm(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2));
+    return SimTK::Body::Rigid(SimTK::MassProperties(m, c, I_cm.shiftFromMassCenter(c, m)));
   }
 
   void add_surfaces(int id, const ff::BodyDesc& bd, const SimTK::ContactMaterial& mat) {
