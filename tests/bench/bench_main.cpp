@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -27,6 +28,25 @@ using namespace ff;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// The engines benchmarked: FF_BENCH_ENGINES (comma-separated) if set, else every engine found
+// except compliant-contact ones (Simbody takes seconds per grasp: a 200-grasp batch would take
+// an hour; its figures are in docs/engines.md).
+std::vector<std::string> bench_engines() {
+  std::vector<std::string> out;
+  if (const char* env = std::getenv("FF_BENCH_ENGINES")) {
+    std::string list = env;
+    for (std::size_t p = 0; p <= list.size();) {
+      const std::size_t q = std::min(list.find(',', p), list.size());
+      if (q > p) out.push_back(list.substr(p, q - p));
+      p = q + 1;
+    }
+    return out;
+  }
+  for (const std::string& e : Registry::global().names(PluginKind::Engine))
+    if (!Registry::global().require(PluginKind::Engine, e).has("compliant-contact")) out.push_back(e);
+  return out;
+}
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
@@ -56,7 +76,7 @@ int bench_grasps(int repeats) {
         fingers = generate_fingers(m, s, object, {}).pair;
       }
       const auto model = std::make_shared<const GraspModel>(compile_model(s, fingers, &object));
-      for (const std::string& engine_name : Registry::global().names(PluginKind::Engine)) {
+      for (const std::string& engine_name : bench_engines()) {
         const auto engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
         const GraspSimulator sim(*engine, model, engine_name == s.engine.name ? s.engine.settings : std::map<std::string, std::string>{});
         sim.nominal_record();  // settle and nominal once, as every batch does
@@ -117,7 +137,7 @@ int bench_perturbed(int n) {
     s.quality.evaluation.grasps = n;
     std::vector<Pose> grasps;
     for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
-    for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+    for (const std::string& e : bench_engines()) {
       const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
       const GraspSimulator sim = make_sim(*engine, s, object, true);
       sim.nominal_record();
@@ -142,7 +162,7 @@ int bench_overhead(int repeats) {
   for (const char* name : {"cube", "bracket"}) {
     const Scenario s = load_scenario(scenario_file(name));
     const TriMesh object = load_solid(s.object.mesh, "object");
-    for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+    for (const std::string& e : bench_engines()) {
       const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
       const GraspSimulator sim = make_sim(*engine, s, object, false);
       sim.nominal_record();
@@ -170,7 +190,7 @@ int bench_parallel(int n) {
   std::vector<Pose> grasps;
   for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
   std::printf("%-6s %8s %10s %10s %8s %10s\n", "engine", "grasps", "1T_s", "2T_s", "speedup", "identical");
-  for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+  for (const std::string& e : bench_engines()) {
     const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
     const GraspSimulator sim = make_sim(*engine, s, object, false);
     sim.nominal_record();
@@ -194,7 +214,7 @@ TriMesh sphere(double r, int triangles);
 int bench_meshsize(int repeats) {
   Scenario s = load_scenario(scenario_file("cube"));
   std::printf("%-6s %10s %12s %10s\n", "engine", "triangles", "compile_ms", "grasp_ms");
-  for (const std::string& e : Registry::global().names(PluginKind::Engine)) {
+  for (const std::string& e : bench_engines()) {
     const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
     for (int tris : {1000, 10000, 100000}) {
       TriMesh obj = sphere(0.015, tris);
