@@ -37,10 +37,8 @@ function(ff_test name label)
   target_link_libraries(${name} PRIVATE fingerforge GTest::gtest_main TBB::tbb nlohmann_json::nlohmann_json)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE ${FF_TEST_DEFS})
-  # Slow: the CliSlow suites, and the V-groove grasps on simbody (the many-part grooved finger
-  # against the 23-part peg: Simbody's mesh contact tracking ran over 7 minutes on the first
-  # of its three grasps; docs/engines.md).
-  set(slow_tests "*Slow.*:*VGroove*/simbody")
+  # Slow: the CliSlow suites (the paper's full sweeps).
+  set(slow_tests "*Slow.*")
   gtest_discover_tests(${name} TEST_FILTER "-${slow_tests}" PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(${name} TEST_FILTER "${slow_tests}" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 endfunction()
