@@ -48,11 +48,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "split_impulse") split_impulse = num(0, 1) != 0;
-      else {
-        std::string known;
-        for (const auto& [dk, dv] : defaults()) known += (known.empty() ? "" : ", ") + dk;
-        throw std::invalid_argument("settings." + k + ": unknown bullet setting; known: " + known);
-      }
+      else throw unknown_setting("bullet", k, defaults());
     }
   }
 };

@@ -55,11 +55,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "surface_layer_mm") surface_layer_m = num(0, 10) * 1e-3;
-      else {
-        std::string known;
-        for (const auto& [dk, dv] : defaults()) known += (known.empty() ? "" : ", ") + dk;
-        throw std::invalid_argument("settings." + k + ": unknown ode setting; known: " + known);
-      }
+      else throw unknown_setting("ode", k, defaults());
     }
   }
 };

@@ -16,6 +16,7 @@
 #include <Simbody.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -73,11 +74,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "stop_stiffness_n_m") stop_stiffness = num(1, 1e9);
-      else {
-        std::string known;
-        for (const auto& [dk, dv] : defaults()) known += (known.empty() ? "" : ", ") + dk;
-        throw std::invalid_argument("settings." + k + ": unknown simbody setting; known: " + known);
-      }
+      else throw ff::unknown_setting("simbody", k, defaults());
     }
   }
 };
@@ -98,9 +95,10 @@ Pose from_simtk(const SimTK::Transform& X) {
   return P;
 }
 
-// A box as a closed triangle mesh, each face a grid of at most `cell` squares (at most 64 per
-// edge, so a 1 m fixture slab stays a few thousand faces): the elastic foundation puts one
-// spring at each face's centroid, so a face much larger than the contact patch would miss it.
+// A box as a closed triangle mesh, each face a grid of squares of at most `cell` (but at most
+// max_cells_per_edge per edge, so a 1 m fixture slab stays a few hundred faces): the elastic
+// foundation puts one spring at each face's centroid, so a face much larger than the contact
+// patch would miss it.
 SimTK::ContactGeometry::TriangleMesh box_mesh(const ff::Vec3& h, double cell, int max_cells_per_edge) {
   SimTK::Array_<SimTK::Vec3> verts;
   SimTK::Array_<int> faces;

@@ -2,6 +2,7 @@
 // finite number, or it is not a number. Header-only and C++17, for plugins too.
 #pragma once
 #include <cmath>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -27,6 +28,14 @@ inline double setting_number(const std::string& key, const std::string& value, d
     throw std::invalid_argument("settings." + key + ": '" + value + "' is not a number in [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "]");
   return *v;
+}
+
+/// The error for a setting an engine does not know, listing the ones it does.
+inline std::invalid_argument unknown_setting(const std::string& engine, const std::string& key,
+                                             const std::map<std::string, std::string>& defaults) {
+  std::string known;
+  for (const auto& [k, v] : defaults) known += (known.empty() ? "" : ", ") + k;
+  return std::invalid_argument("settings." + key + ": unknown " + engine + " setting; known: " + known);
 }
 
 }  // namespace ff
