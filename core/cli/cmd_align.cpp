@@ -9,6 +9,7 @@
 #include "common.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/mesh_io.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/quality.hpp"
 #include "progress.hpp"
 #include "report_json.hpp"
@@ -37,10 +38,7 @@ std::string unit_of(const std::string& axis) { return axis.size() == 3 ? "deg" :
 
 AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir) {
   std::vector<SweepAxis> sweeps;
-  std::vector<std::string> wanted;
-  std::stringstream ss(axes_csv);
-  for (std::string a; std::getline(ss, a, ',');)
-    if (!a.empty()) wanted.push_back(a);
+  const std::vector<std::string> wanted = comma_list(axes_csv);
   for (const std::string& a : wanted) {
     bool found = false;
     for (const SweepAxis& s : session.scenario.sweeps) found |= s.axis == a;

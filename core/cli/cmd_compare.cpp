@@ -13,6 +13,7 @@
 #include "fingerforge/error.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/mesh_io.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/physics_checks.hpp"
 #include "progress.hpp"
 #include "session.hpp"
@@ -45,10 +46,7 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--every", *every, "Alignment: every K-th sample of each sweep")->check(CLI::PositiveNumber);
   sub->add_option("-o,--output", *out, "Folder for compare.json, report.md and compare.svg")->required();
   return {sub, [=] {
-            std::vector<std::string> names;
-            std::stringstream ss(*engines);
-            for (std::string e; std::getline(ss, e, ',');)
-              if (!e.empty()) names.push_back(e);
+            const std::vector<std::string> names = comma_list(*engines);
             if (names.size() < 2) throw InputError("--engines: give at least two engines, e.g. ode,bullet");
             for (const auto& n : names) Registry::global().require(PluginKind::Engine, n);  // lists the known ones
 

@@ -1,6 +1,5 @@
 #include "session.hpp"
 
-#include <sstream>
 
 #include "fingerforge/error.hpp"
 #include "fingerforge/number_text.hpp"
@@ -78,10 +77,7 @@ void Session::use_fingers(FingerPair fingers) {
 
 Pose parse_offset(const std::string& text) {
   Vec3 p = Vec3::Zero(), w = Vec3::Zero();
-  std::stringstream ss(text);
-  std::string term;
-  while (std::getline(ss, term, ',')) {
-    if (term.empty()) continue;
+  for (const std::string& term : comma_list(text)) {
     const auto eq = term.find('=');
     const std::string key = term.substr(0, eq);
     const std::optional<double> parsed = eq == std::string::npos ? std::nullopt : parse_number(term.substr(eq + 1));

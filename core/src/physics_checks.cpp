@@ -45,17 +45,20 @@ WorldDesc scene(double theta, bool slab, const std::map<std::string, std::string
 }
 
 struct Run {
-  Vec3 displacement;
+  Vec3 displacement;       // at the end
+  Vec3 displacement_half;  // half way
   double max_depth = 0;
 };
 Run run(const Engine& e, const WorldDesc& d, double seconds) {
   auto w = e.build(d);
   const Vec3 p0 = w->body_state(1).X_WB.translation();
   Run r;
-  for (int i = 0; i < std::lround(seconds / kDt); ++i) {
+  const long n = std::lround(seconds / kDt);
+  for (long i = 0; i < n; ++i) {
     w->step();
     if (i > 100)
       for (const Contact& c : w->contacts()) r.max_depth = std::max(r.max_depth, c.depth_m);
+    if (i + 1 == n / 2) r.displacement_half = w->body_state(1).X_WB.translation() - p0;
   }
   r.displacement = w->body_state(1).X_WB.translation() - p0;
   return r;
@@ -84,8 +87,8 @@ std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<s
     for (const auto& [k, v] : settings) all[k] = v;
     const auto it = all.find("transition_velocity_mm_s");
     const double vt = it == all.end() ? 0 : parse_number(it->second).value_or(0) * 1e-3;
-    const Run a = run(engine, scene(th, true, settings), 0.5), b = run(engine, scene(th, true, settings), 1.0);
-    const double v = (b.displacement.norm() - a.displacement.norm()) / 0.5, v_exp = vt * std::tan(th) / kMu;
+    const Run r = run(engine, scene(th, true, settings), 1.0);
+    const double v = (r.displacement.norm() - r.displacement_half.norm()) / 0.5, v_exp = vt * std::tan(th) / kMu;
     out.push_back({"incline θ*−3° (18.8°): creep speed vt·tanθ/μ", v * 1e3, v_exp * 1e3, 0.3 * v_exp * 1e3, "mm/s"});
   }
   {

@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <deque>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -22,6 +24,7 @@
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/meshes.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;
@@ -33,16 +36,8 @@ namespace {
 // except compliant-contact ones (Simbody takes seconds per grasp: a 200-grasp batch would take
 // an hour; its figures are in docs/engines.md).
 std::vector<std::string> bench_engines() {
+  if (const char* env = std::getenv("FF_BENCH_ENGINES")) return comma_list(env);
   std::vector<std::string> out;
-  if (const char* env = std::getenv("FF_BENCH_ENGINES")) {
-    std::string list = env;
-    for (std::size_t p = 0; p <= list.size();) {
-      const std::size_t q = std::min(list.find(',', p), list.size());
-      if (q > p) out.push_back(list.substr(p, q - p));
-      p = q + 1;
-    }
-    return out;
-  }
   for (const std::string& e : Registry::global().names(PluginKind::Engine))
     if (!Registry::global().require(PluginKind::Engine, e).has("compliant-contact")) out.push_back(e);
   return out;
@@ -155,29 +150,107 @@ int bench_perturbed(int n) {
   return 0;
 }
 
-// The protocol's wall time against stepping the same world the same number of steps with the
-// fingers closing and nothing else (no checks, no contacts read, no classification).
+// The framework overhead, like against like: the protocol runs on an engine wrapper that
+// records every command it gives a world (base velocity, finger motor, poses, steps); the
+// same worlds are then rebuilt and the recorded commands replayed with nothing else — no
+// state reads, contact checks or classification. protocol / replay is the overhead (the
+// recording itself is counted against the protocol).
+struct Command {
+  enum Kind { BaseVelocity, FingerMotor, FingerPosition, BodyPose, Step } kind;
+  Vec3 v = Vec3::Zero(), w = Vec3::Zero();
+  double a = 0, b = 0;
+  int body = -1;
+  Pose X = Pose::Identity();
+};
+struct Recording {
+  WorldDesc desc;
+  std::vector<Command> commands;
+};
+
+class RecordingWorld final : public World {
+ public:
+  RecordingWorld(std::unique_ptr<World> w, Recording& r) : w_(std::move(w)), r_(r) {}
+  void set_base_velocity(const Vec3& v, const Vec3& w) override {
+    r_.commands.push_back({Command::BaseVelocity, v, w});
+    w_->set_base_velocity(v, w);
+  }
+  void set_finger_motor(double speed, double force) override {
+    r_.commands.push_back({Command::FingerMotor, Vec3::Zero(), Vec3::Zero(), speed, force});
+    w_->set_finger_motor(speed, force);
+  }
+  void set_finger_position(double q) override {
+    r_.commands.push_back({Command::FingerPosition, Vec3::Zero(), Vec3::Zero(), q});
+    w_->set_finger_position(q);
+  }
+  void set_body_pose(int body, const Pose& X) override {
+    r_.commands.push_back({Command::BodyPose, Vec3::Zero(), Vec3::Zero(), 0, 0, body, X});
+    w_->set_body_pose(body, X);
+  }
+  void step() override {
+    r_.commands.push_back({Command::Step});
+    w_->step();
+  }
+  BodyState body_state(int body) const override { return w_->body_state(body); }
+  double finger_position(int side) const override { return w_->finger_position(side); }
+  const std::vector<Contact>& contacts() const override { return w_->contacts(); }
+
+ private:
+  std::unique_ptr<World> w_;
+  Recording& r_;
+};
+
+class RecordingEngine final : public Engine {
+ public:
+  explicit RecordingEngine(const Engine& e) : e_(e) {}
+  std::map<std::string, std::string> default_settings() const override { return e_.default_settings(); }
+  std::string narrow_phase() const override { return e_.narrow_phase(); }
+  std::unique_ptr<World> build(const WorldDesc& d) const override {
+    recordings.push_back({d, {}});
+    return std::make_unique<RecordingWorld>(e_.build(d), recordings.back());
+  }
+  mutable std::deque<Recording> recordings;  // stable addresses for the worlds' references
+
+ private:
+  const Engine& e_;
+};
+
+double replay_ms(const Engine& engine, const std::deque<Recording>& recordings) {
+  const auto t0 = Clock::now();
+  for (const Recording& r : recordings) {
+    auto w = engine.build(r.desc);
+    for (const Command& c : r.commands) switch (c.kind) {
+        case Command::BaseVelocity: w->set_base_velocity(c.v, c.w); break;
+        case Command::FingerMotor: w->set_finger_motor(c.a, c.b); break;
+        case Command::FingerPosition: w->set_finger_position(c.a); break;
+        case Command::BodyPose: w->set_body_pose(c.body, c.X); break;
+        case Command::Step: w->step(); break;
+      }
+  }
+  return ms_since(t0);
+}
+
 int bench_overhead(int repeats) {
-  std::printf("%-10s %-6s %12s %12s %8s\n", "scenario", "engine", "protocol_ms", "stepping_ms", "ratio");
+  std::printf("%-10s %-6s %12s %12s %8s %10s\n", "scenario", "engine", "protocol_ms", "replay_ms", "ratio", "steps");
   for (const char* name : {"cube", "bracket"}) {
     const Scenario s = load_scenario(scenario_file(name));
     const TriMesh object = load_solid(s.object.mesh, "object");
     for (const std::string& e : bench_engines()) {
       const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
-      const GraspSimulator sim = make_sim(*engine, s, object, false);
-      sim.nominal_record();
+      const RecordingEngine recorder(*engine);
+      const GraspSimulator sim = make_sim(recorder, s, object, false);
+      sim.nominal_record();  // the settled pose, cached: not part of a grasp
       std::vector<double> proto, raw;
+      long steps = 0;
       for (int i = 0; i < repeats; ++i) {
-        const GraspRecord r = sim.run(s.X_OT_nominal);
-        proto.push_back(r.wall_ms);
-        const WorldDesc d = sim.initial_world(s.X_OT_nominal);
+        recorder.recordings.clear();
         const auto t0 = Clock::now();
-        auto w = engine->build(d);
-        w->set_finger_motor(s.protocol.close_speed_m_s, s.gripper.force_N);
-        for (long k = 0; k < r.steps; ++k) w->step();
-        raw.push_back(ms_since(t0));
+        const GraspRecord r = sim.run(s.X_OT_nominal);
+        proto.push_back(ms_since(t0));
+        steps = r.steps;
+        raw.push_back(replay_ms(*engine, recorder.recordings));
       }
-      std::printf("%-10s %-6s %12.1f %12.1f %8.3f\n", name, e.c_str(), median(proto), median(raw), median(proto) / median(raw));
+      std::printf("%-10s %-6s %12.1f %12.1f %8.3f %10ld\n", name, e.c_str(), median(proto), median(raw),
+                  median(proto) / median(raw), steps);
     }
   }
   return 0;

@@ -69,11 +69,9 @@ WorldDesc incline(double theta, double mu) {
   return d;
 }
 
-// Displacements of the cube along the slope (downhill positive) at each of `times_s`.
-std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vector<double> times_s,
-                             std::map<std::string, std::string> settings = {}) {
-  WorldDesc d = incline(theta, mu);
-  d.settings = std::move(settings);
+// Displacements of the cube along the slope (downhill positive) at each of `times_s`, on the
+// incline world d (tilted by theta).
+std::vector<double> slide_at(const Engine& e, const WorldDesc& d, double theta, std::vector<double> times_s) {
   auto w = e.build(d);
   const Vec3 p0 = w->body_state(1).X_WB.translation();
   const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
@@ -84,6 +82,12 @@ std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vect
     out.push_back((w->body_state(1).X_WB.translation() - p0).dot(downhill));
   }
   return out;
+}
+std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vector<double> times_s,
+                             std::map<std::string, std::string> settings = {}) {
+  WorldDesc d = incline(theta, mu);
+  d.settings = std::move(settings);
+  return slide_at(e, d, theta, std::move(times_s));
 }
 double slide(const Engine& e, double theta, double mu, double seconds) { return slide_at(e, theta, mu, {seconds})[0]; }
 
@@ -141,11 +145,7 @@ TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
   const double mu = 0.4, theta = std::atan(mu) + 3 * std::numbers::pi / 180, t = 1.0;
   WorldDesc d = incline(theta, mu);
   d.material = {0.8, mu, 0.6, 0};
-  auto w = engine_->build(d);
-  const Vec3 p0 = w->body_state(1).X_WB.translation();
-  for (int i = 0; i < std::lround(t / 0.001); ++i) w->step();
-  const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
-  const double s = (w->body_state(1).X_WB.translation() - p0).dot(downhill);
+  const double s = slide_at(*engine_, d, theta, {t})[0];
   const double a_expected = g * (std::sin(theta) - mu * std::cos(theta));
   EXPECT_NEAR(2 * s / (t * t), a_expected, 0.15 * a_expected) << "slid " << s * 1e3 << " mm";
 }

@@ -1,13 +1,26 @@
-// Numbers written as text (engine settings, --param, --offset): the whole text must be one
-// finite number, or it is not a number. Header-only and C++17, for plugins too.
+// Numbers and lists written as text (engine settings, --param, --offset, --engines): the whole
+// text must be one finite number, or it is not a number. Header-only and C++17, for plugins too.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace ff {
+
+/// The non-empty items of a comma-separated list ("ode,,bullet" → ode, bullet).
+inline std::vector<std::string> comma_list(const std::string& text) {
+  std::vector<std::string> out;
+  for (std::size_t p = 0; p <= text.size();) {
+    const std::size_t q = std::min(text.find(',', p), text.size());
+    if (q > p) out.push_back(text.substr(p, q - p));
+    p = q + 1;
+  }
+  return out;
+}
 
 inline std::optional<double> parse_number(const std::string& text) {
   std::size_t used = 0;
