@@ -30,7 +30,7 @@ struct Settings {
   double contact_erp = 0.2;
   double contact_cfm = 1e-6;
   int max_contacts = 8;            // per pair of box parts (dCollide)
-  int max_contacts_per_pair = 12;  // per pair of bodies, after reduction
+  int max_contacts_per_pair = 6;   // per pair of bodies, after reduction (docs/performance.md)
   double coupling_gain = 50.0;  // 1/s: finger-centring feedback on the motor targets
   double coupling_stiffness = 1e3;  // N/m: the rack, as a spring between the two joint positions
   double coupling_damping = 20;     // N·s/m
@@ -39,7 +39,7 @@ struct Settings {
   static std::map<std::string, std::string> defaults() {
     return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
             {"contact_cfm", "1e-6"}, {"max_contacts", "8"},    {"coupling_gain", "50"},
-            {"max_contacts_per_pair", "12"}, {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
+            {"max_contacts_per_pair", "6"}, {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
             {"surface_layer_mm", "0.05"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
