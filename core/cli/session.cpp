@@ -1,6 +1,5 @@
 #include "session.hpp"
 
-
 #include "fingerforge/error.hpp"
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/mesh_io.hpp"

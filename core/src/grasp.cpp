@@ -253,13 +253,6 @@ std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& gras
   return out;
 }
 
-WorldDesc GraspSimulator::initial_world(const Pose& X_OT) const {
-  const Pose X_WO0 = settled_object_pose();
-  Pose X_WT_start = X_WO0 * X_OT;
-  X_WT_start.translation() -= X_WT_start.linear().col(2) * model_->scenario.protocol.approach_distance_m;
-  return world_desc(X_WO0, X_WT_start);
-}
-
 GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const {
   const auto wall0 = std::chrono::steady_clock::now();
   const GraspModel& m = *model_;

@@ -91,9 +91,6 @@ class GraspSimulator {
                                      const std::function<void(std::size_t done)>& progress = {}) const;
 
   const GraspModel& model() const { return *model_; }
-  /// The world a grasp starts from (gripper backed off, fingers open), for benchmarks that
-  /// step it without the protocol.
-  WorldDesc initial_world(const Pose& X_OT) const;
 
  private:
   GraspRecord simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const;
