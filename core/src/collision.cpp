@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <mutex>
 
@@ -11,22 +12,31 @@ namespace ff {
 namespace {
 
 // Nearest-triangle queries on a uniform grid: each grid cell lists the triangles whose
-// bounding box, grown by the query radius, overlaps it.
+// bounding box, grown by the query radius, overlaps it, nearest to the cell's centre first.
+// A query point lies within half a cell diagonal r of the centre, so a triangle at distance
+// d from the centre is at least d − r from the point: the walk stops at the first triangle
+// that cannot beat the best found, and takes an exact distance only where the triangle's
+// bounding box is nearer than that best. That is a handful of triangles out of dozens (an
+// imprint finger's surface is fine-grained, and these lookups run per contact per step).
 class GridNormals final : public SurfaceNormals {
  public:
-  GridNormals(const TriMesh& mesh, double cell) : mesh_(mesh) {
+  GridNormals(const TriMesh& mesh, double cell) {
     box_ = bounding_box(mesh);
     h_ = cell;
     for (int a = 0; a < 3; ++a) n_[a] = std::max(1, static_cast<int>(std::ceil((box_.size()[a] + 2 * h_) / h_)));
     origin_ = box_.min - Vec3::Constant(h_);
     cells_.resize(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2]);
-    normals_.reserve(mesh.triangles.size());
+    tris_.reserve(mesh.triangles.size());
+    std::vector<std::vector<std::pair<double, int>>> by_distance(cells_.size());
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
       const auto& tri = mesh.triangles[t];
-      const Vec3 &a = mesh.vertices[tri[0]], &b = mesh.vertices[tri[1]], &c = mesh.vertices[tri[2]];
-      const Vec3 n = (b - a).cross(c - a);
-      normals_.push_back(n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero());
-      const Vec3 lo = a.cwiseMin(b).cwiseMin(c) - Vec3::Constant(h_), hi = a.cwiseMax(b).cwiseMax(c) + Vec3::Constant(h_);
+      Tri T{mesh.vertices[tri[0]], mesh.vertices[tri[1]], mesh.vertices[tri[2]], Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+      const Vec3 n = (T.b - T.a).cross(T.c - T.a);
+      T.n = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+      T.lo = T.a.cwiseMin(T.b).cwiseMin(T.c);
+      T.hi = T.a.cwiseMax(T.b).cwiseMax(T.c);
+      tris_.push_back(T);
+      const Vec3 lo = T.lo - Vec3::Constant(h_), hi = T.hi + Vec3::Constant(h_);
       int i0[3], i1[3];
       for (int k = 0; k < 3; ++k) {
         i0[k] = std::clamp(static_cast<int>((lo[k] - origin_[k]) / h_), 0, n_[k] - 1);
@@ -34,7 +44,16 @@ class GridNormals final : public SurfaceNormals {
       }
       for (int i = i0[0]; i <= i1[0]; ++i)
         for (int j = i0[1]; j <= i1[1]; ++j)
-          for (int k = i0[2]; k <= i1[2]; ++k) cells_[index(i, j, k)].push_back(static_cast<int>(t));
+          for (int k = i0[2]; k <= i1[2]; ++k) {
+            const Vec3 centre = origin_ + h_ * Vec3(i + 0.5, j + 0.5, k + 0.5);
+            const double d2 = (closest_on_triangle(centre, T.a, T.b, T.c) - centre).squaredNorm();
+            by_distance[index(i, j, k)].emplace_back(d2, static_cast<int>(t));
+          }
+    }
+    for (std::size_t c = 0; c < cells_.size(); ++c) {
+      std::sort(by_distance[c].begin(), by_distance[c].end());
+      cells_[c].reserve(by_distance[c].size());
+      for (const auto& [d2, t] : by_distance[c]) cells_[c].push_back(Entry{std::nextafter(static_cast<float>(std::sqrt(d2)), 0.0f), t});
     }
   }
 
@@ -46,20 +65,34 @@ class GridNormals final : public SurfaceNormals {
     }
     double best = max_dist * max_dist;
     int found = -1;
-    for (int t : cells_[index(c[0], c[1], c[2])]) {
-      const auto& tri = mesh_.triangles[t];
-      const double d2 = (closest_on_triangle(p, mesh_.vertices[tri[0]], mesh_.vertices[tri[1]], mesh_.vertices[tri[2]]) - p).squaredNorm();
-      if (d2 < best) {
+    const double r = 0.5 * std::sqrt(3.0) * h_;
+    for (const auto& [d_centre, t] : cells_[index(c[0], c[1], c[2])]) {
+      if (d_centre > r && (d_centre - r) * (d_centre - r) > best) break;
+      const Tri& T = tris_[t];
+      // squared distance to the triangle's bounding box: a lower bound of the exact one
+      const double bound = (T.lo - p).cwiseMax(p - T.hi).cwiseMax(0.0).squaredNorm();
+      if (bound > best) continue;
+      const double d2 = (closest_on_triangle(p, T.a, T.b, T.c) - p).squaredNorm();
+      // equally near triangles (the point is nearest to their shared edge): the lowest index
+      // wins, so the answer does not depend on the order of the list
+      if (d2 < best || (d2 == best && found >= 0 && t < found)) {
         best = d2;
         found = t;
       }
     }
-    if (found < 0 || normals_[found].isZero()) return false;
-    n = normals_[found];
+    if (found < 0 || tris_[found].n.isZero()) return false;
+    n = tris_[found].n;
     return true;
   }
 
  private:
+  struct Tri {
+    Vec3 a, b, c, n, lo, hi;
+  };
+  struct Entry {
+    float d_centre;  // distance from the cell's centre (rounded down: the bound stays a bound)
+    int t;
+  };
   std::size_t index(int i, int j, int k) const { return (static_cast<std::size_t>(i) * n_[1] + j) * n_[2] + k; }
   // Closest point on a triangle (Ericson, Real-Time Collision Detection, 5.1.5).
   static Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -82,13 +115,12 @@ class GridNormals final : public SurfaceNormals {
     return a + ab * (vb * denom) + ac * (vc * denom);
   }
 
-  TriMesh mesh_;
+  std::vector<Tri> tris_;
   Aabb box_;
   Vec3 origin_;
   double h_;
   int n_[3];
-  std::vector<std::vector<int>> cells_;
-  std::vector<Vec3> normals_;
+  std::vector<std::vector<Entry>> cells_;
 };
 
 }  // namespace
@@ -211,15 +243,35 @@ std::shared_ptr<const CollisionGeometry> cached_decomposition(const TriMesh& mes
   mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
   mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
   mix(&cell_m, sizeof cell_m);
+  // The cache holds a decomposition while anything uses it, and the few used last even when
+  // nothing does: a design compiles a model per evaluation, so the object's and fixture's
+  // decompositions are reused, while each evaluation's new fingers are freed with their model
+  // (held for ever, 60 evaluations of imprint fingers kept most of a GiB).
+  constexpr std::size_t kRecent = 8;
   static std::mutex m;
-  static std::map<std::uint64_t, std::shared_ptr<const CollisionGeometry>> cache;
+  static std::map<std::uint64_t, std::weak_ptr<const CollisionGeometry>> cache;
+  static std::deque<std::shared_ptr<const CollisionGeometry>> recent;
+  auto keep = [&](const std::shared_ptr<const CollisionGeometry>& g) {
+    std::erase(recent, g);
+    recent.push_front(g);
+    if (recent.size() > kRecent) recent.pop_back();
+  };
   {
     std::lock_guard<std::mutex> lock(m);
-    if (auto it = cache.find(h); it != cache.end()) return it->second;
+    if (auto it = cache.find(h); it != cache.end())
+      if (auto g = it->second.lock()) {
+        keep(g);
+        return g;
+      }
   }
   auto g = std::make_shared<const CollisionGeometry>(decompose_into_boxes(mesh, cell_m));
   std::lock_guard<std::mutex> lock(m);
-  return cache.emplace(h, g).first->second;
+  if (auto it = cache.find(h); it != cache.end())
+    if (auto other = it->second.lock()) return other;  // another thread was first
+  std::erase_if(cache, [](const auto& kv) { return kv.second.expired(); });
+  cache[h] = g;
+  keep(g);
+  return g;
 }
 
 }  // namespace ff

@@ -26,7 +26,7 @@ Evaluation evaluate_design(const GraspSimulator& sim, const EvaluationSets& sets
                                            : std::function<void(std::size_t)>());
   e.evaluation.assign(records.begin(), records.begin() + static_cast<long>(sets.evaluation.size()));
   e.robustness.assign(records.begin() + static_cast<long>(sets.evaluation.size()), records.end());
-  e.quality = evaluate_quality(sim.model().scenario, sim.model(), e.evaluation, e.robustness, e.nominal.X_TO_final);
+  e.quality = evaluate_quality(sim.model().scenario, sim.model(), e.evaluation, e.robustness, e.nominal.X_TO_final, threads);
   e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return e;
 }

@@ -1,7 +1,8 @@
 // The ODE engine. Contact strategy (measured, see docs/engines.md): every solid arrives as a
 // set of boxes from core, collided with ODE's dBox–dBox routine, which returns a multi-point
 // manifold (up to max_contacts points per pair); contacts are dContactApprox1 friction
-// pyramids with μ as a coefficient. The world is stepped with dWorldStep (the direct solver):
+// pyramids with μ as a coefficient. The broad phase is this file's own, per pair of bodies
+// (see collide()): ODE's spaces spent a quarter of a grasp's time finding the few box pairs. The world is stepped with dWorldStep (the direct solver):
 // with QuickStep the pinched object and both fingers drift sideways together, and QuickStep
 // reorders constraints with ODE's global random generator, which would make results depend on
 // the thread schedule.
@@ -10,7 +11,8 @@
 #include <cstdarg>
 #include <cstdio>
 
-#include <deque>
+#include <array>
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -109,25 +111,25 @@ class OdeWorld final : public World {
     // shared by all worlds of the process and crashes when worlds step on several threads.
     threading_ = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
-    space_ = dHashSpaceCreate(nullptr);
     contact_group_ = dJointGroupCreate(0);
     dWorldSetGravity(world_, d.gravity_W.x(), d.gravity_W.y(), d.gravity_W.z());
     dWorldSetERP(world_, set_.erp);
     dWorldSetCFM(world_, set_.cfm);
     dWorldSetContactSurfaceLayer(world_, set_.surface_layer_m);
     dWorldSetAutoDisableFlag(world_, 0);
-    if (d.ground_plane) {
-      dGeomID g = dCreatePlane(space_, 0, 0, 1, d.ground_z_m);
-      dGeomSetData(g, reinterpret_cast<void*>(std::intptr_t{0}));  // id −1 encoded as 0
-    }
+    if (d.ground_plane) plane_ = dCreatePlane(nullptr, 0, 0, 1, d.ground_z_m);
     bodies_.resize(d.bodies.size(), nullptr);
+    geoms_.resize(d.bodies.size());
+    aabbs_.resize(d.bodies.size());
     com_.resize(d.bodies.size(), Vec3::Zero());
     for (std::size_t i = 0; i < d.bodies.size(); ++i) add_body(static_cast<int>(i), d.bodies[i]);
     if (d.base >= 0) add_gripper();
   }
   ~OdeWorld() override {
     dJointGroupDestroy(contact_group_);
-    dSpaceDestroy(space_);
+    for (const auto& list : geoms_)
+      for (dGeomID g : list) dGeomDestroy(g);
+    if (plane_) dGeomDestroy(plane_);
     dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);
     dThreadingFreeImplementation(threading_);
@@ -167,7 +169,7 @@ class OdeWorld final : public World {
 
   void step() override {
     if (desc_.base >= 0) drive_fingers();
-    collide(true);
+    collide();
     dWorldStep(world_, desc_.time_step_s);
     read_forces();
     dJointGroupEmpty(contact_group_);
@@ -195,8 +197,6 @@ class OdeWorld final : public World {
   const std::vector<Contact>& contacts() const override { return contacts_; }
 
  private:
-  static int id_of(dGeomID g) { return static_cast<int>(reinterpret_cast<std::intptr_t>(dGeomGetData(g))) - 1; }
-
   void add_body(int id, const BodyDesc& bd) {
     dBodyID body = nullptr;
     if (bd.dynamic) {
@@ -216,8 +216,8 @@ class OdeWorld final : public World {
     if (!bd.geometry) return;
     for (const BoxPart& part : bd.geometry->boxes) {
       const Vec3 size = 2 * part.half_extents_m;
-      dGeomID g = dCreateBox(space_, size.x(), size.y(), size.z());
-      dGeomSetData(g, reinterpret_cast<void*>(static_cast<std::intptr_t>(id + 1)));
+      dGeomID g = dCreateBox(nullptr, size.x(), size.y(), size.z());
+      geoms_[id].push_back(g);
       dMatrix3 R;
       if (body) {
         dGeomSetBody(g, body);
@@ -232,6 +232,7 @@ class OdeWorld final : public World {
         dGeomSetRotation(g, R);
       }
     }
+    aabbs_[id].resize(geoms_[id].size());
   }
 
   void add_gripper() {
@@ -266,93 +267,123 @@ class OdeWorld final : public World {
 
   BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
 
-  void collide(bool make_joints) {
+  // World AABB of one part, as ODE lays it out: min x, max x, min y, max y, min z, max z.
+  using Box6 = std::array<dReal, 6>;
+  static bool overlap(const Box6& a, const Box6& b) {
+    // touching counts (as in ODE's spaces): resting faces meet exactly
+    return !(a[0] > b[1] || b[0] > a[1] || a[2] > b[3] || b[2] > a[3] || a[4] > b[5] || b[4] > a[5]);
+  }
+
+  // The broad phase. A world has at most five bodies, but hundreds of box parts, and nearly
+  // every part of a body touches its neighbours, so a space over all parts tests mostly pairs
+  // that can never collide. Here: per pair of bodies that may touch (not both static, not a
+  // finger and the base it slides on), if their bounding boxes overlap, the parts of each
+  // that reach into the other's box are tested against each other. Pairs are visited in body
+  // id order and parts in their order, so the joints, and so the solution, have one fixed
+  // order that depends on nothing else.
+  void collide() {
     contacts_.clear();
     feedback_.clear();
-    for (auto& [key, list] : pending_) list.clear();
-    dSpaceCollide(space_, this, &OdeWorld::near_callback);
-    // Pairs in a fixed order (by body ids), so joint order, and so the solution, never depends
-    // on the space's internal order.
-    for (auto& [key, list] : pending_) {
-      if (list.empty()) continue;
-      reduce(list, static_cast<std::size_t>(set_.max_contacts_per_pair));
-      for (const Pending& c : list) add_joint(c, make_joints);
-    }
+    const int nb = static_cast<int>(bodies_.size());
+    body_box_.assign(nb, Box6{1e300, -1e300, 1e300, -1e300, 1e300, -1e300});
+    for (int i = 0; i < nb; ++i)
+      for (std::size_t k = 0; k < geoms_[i].size(); ++k) {
+        Box6& b = aabbs_[i][k];
+        dGeomGetAABB(geoms_[i][k], b.data());
+        for (int a = 0; a < 3; ++a) {
+          body_box_[i][2 * a] = std::min(body_box_[i][2 * a], b[2 * a]);
+          body_box_[i][2 * a + 1] = std::max(body_box_[i][2 * a + 1], b[2 * a + 1]);
+        }
+      }
+    // Joint feedback must keep its address through the step: size it for the worst case first.
+    const std::size_t pairs = static_cast<std::size_t>(nb) * (nb + 1) / 2;  // body pairs and plane pairs
+    feedback_.resize(pairs * static_cast<std::size_t>(set_.max_contacts_per_pair));
+    if (plane_)
+      for (int j = 0; j < nb; ++j) {
+        if (!bodies_[j]) continue;
+        pending_.clear();
+        for (std::size_t k = 0; k < geoms_[j].size(); ++k)
+          if (aabbs_[j][k][4] <= desc_.ground_z_m) add_contacts(plane_, geoms_[j][k], -1, j);
+        flush_pair();
+      }
+    for (int i = 0; i < nb; ++i)
+      for (int j = i + 1; j < nb; ++j) {
+        dBodyID bi = bodies_[i], bj = bodies_[j];
+        if (!bi && !bj) continue;                         // static against static
+        if (bi && bj && dAreConnected(bi, bj)) continue;  // a finger and the base it slides on
+        if (geoms_[i].empty() || geoms_[j].empty() || !overlap(body_box_[i], body_box_[j])) continue;
+        near_i_.clear();
+        near_j_.clear();
+        for (std::size_t k = 0; k < geoms_[i].size(); ++k)
+          if (overlap(aabbs_[i][k], body_box_[j])) near_i_.push_back(k);
+        for (std::size_t k = 0; k < geoms_[j].size(); ++k)
+          if (overlap(aabbs_[j][k], body_box_[i])) near_j_.push_back(k);
+        pending_.clear();
+        for (std::size_t a : near_i_)
+          for (std::size_t b : near_j_)
+            if (overlap(aabbs_[i][a], aabbs_[j][b])) add_contacts(geoms_[i][a], geoms_[j][b], i, j);
+        flush_pair();
+      }
+    feedback_.resize(contacts_.size());
+  }
+
+  // Reduces the pending contacts of one body pair and turns them into contacts and joints.
+  void flush_pair() {
+    if (pending_.empty()) return;
+    reduce(pending_, static_cast<std::size_t>(set_.max_contacts_per_pair));
+    for (const Pending& c : pending_) add_joint(c);
   }
 
   struct Pending {
     dContactGeom geom;
     int id1, id2;
-    dBodyID b1, b2;
   };
 
   // Keeps at most k contacts of one body pair: the deepest first, then repeatedly the one
   // farthest (in position, and in normal direction scaled to 10 mm) from those kept. Staircase
   // parts touching each other make dozens of redundant points; a direct LCP solve grows with
   // the cube of their number and degenerates on near-duplicates ("LCP internal error").
-  static void reduce(std::vector<Pending>& list, std::size_t k) {
+  void reduce(std::vector<Pending>& list, std::size_t k) {
     if (list.size() <= k) return;
-    auto feature = [](const Pending& p) {
-      Eigen::Matrix<double, 6, 1> f;
-      f << p.geom.pos[0], p.geom.pos[1], p.geom.pos[2], 0.01 * p.geom.normal[0], 0.01 * p.geom.normal[1],
-          0.01 * p.geom.normal[2];
-      return f;
-    };
+    const std::size_t n = list.size();
+    feature_.resize(n);
+    dist_.assign(n, 1e300);
+    kept_.clear();
     std::size_t best = 0;
-    for (std::size_t i = 1; i < list.size(); ++i)
-      if (list[i].geom.depth > list[best].geom.depth) best = i;
-    std::vector<Pending> kept{list[best]};
-    std::vector<double> dist(list.size(), 1e300);
-    std::vector<char> used(list.size(), 0);
-    used[best] = 1;
-    while (kept.size() < k) {
-      const auto fk = feature(kept.back());
-      std::size_t far = list.size();
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        if (used[i]) continue;
-        dist[i] = std::min(dist[i], (feature(list[i]) - fk).squaredNorm());
-        if (far == list.size() || dist[i] > dist[far]) far = i;
-      }
-      if (far == list.size()) break;
-      used[far] = 1;
-      kept.push_back(list[far]);
+    for (std::size_t i = 0; i < n; ++i) {
+      const dContactGeom& g = list[i].geom;
+      feature_[i] << g.pos[0], g.pos[1], g.pos[2], 0.01 * g.normal[0], 0.01 * g.normal[1], 0.01 * g.normal[2];
+      if (g.depth > list[best].geom.depth) best = i;
     }
-    list = std::move(kept);
+    std::size_t last = best;
+    dist_[best] = -1;  // taken
+    kept_.push_back(list[best]);
+    while (kept_.size() < k) {
+      std::size_t far = n;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (dist_[i] < 0) continue;
+        dist_[i] = std::min(dist_[i], (feature_[i] - feature_[last]).squaredNorm());
+        if (far == n || dist_[i] > dist_[far]) far = i;
+      }
+      if (far == n) break;
+      dist_[far] = -1;
+      last = far;
+      kept_.push_back(list[far]);
+    }
+    list.swap(kept_);
   }
 
-  static void near_callback(void* data, dGeomID g1, dGeomID g2) {
-    auto* self = static_cast<OdeWorld*>(data);
-    dBodyID b1 = dGeomGetBody(g1), b2 = dGeomGetBody(g2);
-    if (!b1 && !b2) return;  // static against static
-    if (b1 && b2 && dAreConnected(b1, b2)) return;  // a finger and the base it slides on
-    const int id1 = id_of(g1), id2 = id_of(g2);
-    if (id1 == id2) return;
-    self->add_contacts(g1, g2, id1, id2, b1, b2);
-  }
-
-  void add_contacts(dGeomID g1, dGeomID g2, int id1, int id2, dBodyID b1, dBodyID b2) {
+  // Narrow phase of one pair of parts, g1 of body id1 < id2 of g2 (id −1: the ground plane).
+  void add_contacts(dGeomID g1, dGeomID g2, int id1, int id2) {
     dContactGeom cg[64];
     const int n = dCollide(g1, g2, set_.max_contacts, cg, sizeof(dContactGeom));
-    if (n <= 0) return;
-    // file under the ordered body pair; flip the normal when swapping so it still points into the first
-    const bool swap = id1 > id2;
-    auto& list = pending_[swap ? std::make_pair(id2, id1) : std::make_pair(id1, id2)];
-    for (int i = 0; i < n; ++i) {
-      Pending p{cg[i], id1, id2, b1, b2};
-      if (swap) {
-        std::swap(p.id1, p.id2);
-        std::swap(p.b1, p.b2);
-        std::swap(p.geom.g1, p.geom.g2);
-        for (int a = 0; a < 3; ++a) p.geom.normal[a] = -p.geom.normal[a];
-      }
-      list.push_back(p);
-    }
+    for (int i = 0; i < n; ++i) pending_.push_back(Pending{cg[i], id1, id2});
   }
 
-  void add_joint(const Pending& pc, bool make_joints) {
+  void add_joint(const Pending& pc) {
     const dContactGeom& g = pc.geom;
     const int id1 = pc.id1, id2 = pc.id2;
-    dBodyID b1 = pc.b1, b2 = pc.b2;
+    dBodyID b1 = id1 < 0 ? nullptr : bodies_[id1], b2 = bodies_[id2];
     const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
     const double mu = desc_.material.mu(role(id1), role(id2));
     {
@@ -363,8 +394,8 @@ class OdeWorld final : public World {
       c.n_W = Vec3(g.normal[0], g.normal[1], g.normal[2]);  // ODE: points into g1 from g2
       c.depth_m = g.depth;
       contacts_.push_back(c);
-      if (!make_joints || (!dyn1 && !dyn2)) {
-        feedback_.emplace_back();
+      if (!dyn1 && !dyn2) {
+        feedback_[contacts_.size() - 1] = dJointFeedback{};
         return;
       }
       dContact ct{};
@@ -383,8 +414,9 @@ class OdeWorld final : public World {
       ct.surface.soft_cfm = set_.contact_cfm;
       dJointID j = dJointCreateContact(world_, contact_group_, &ct);
       dJointAttach(j, b1, b2);
-      feedback_.emplace_back();
-      dJointSetFeedback(j, &feedback_.back());
+      dJointFeedback& fb = feedback_[contacts_.size() - 1];
+      fb = dJointFeedback{};
+      dJointSetFeedback(j, &fb);
     }
   }
 
@@ -423,7 +455,8 @@ class OdeWorld final : public World {
   Settings set_;
   dWorldID world_;
   dThreadingImplementationID threading_;
-  dSpaceID space_;
+  dGeomID plane_ = nullptr;
+  std::vector<std::vector<dGeomID>> geoms_;  // box parts per body id
   dJointGroupID contact_group_;
   std::vector<dBodyID> bodies_;
   std::vector<Vec3> com_;
@@ -432,8 +465,14 @@ class OdeWorld final : public World {
   Vec3 axis_W_ = Vec3::UnitX();
   double motor_speed_ = 0, motor_force_ = 0;
   std::vector<Contact> contacts_;
-  std::deque<dJointFeedback> feedback_;  // stable addresses: ODE writes into them during the step
-  std::map<std::pair<int, int>, std::vector<Pending>> pending_;
+  std::vector<dJointFeedback> feedback_;  // one per contact; ODE writes into them during the step
+  // scratch of collide() and reduce(), kept so that a step allocates nothing
+  std::vector<std::vector<Box6>> aabbs_;
+  std::vector<Box6> body_box_;
+  std::vector<std::size_t> near_i_, near_j_;
+  std::vector<Pending> pending_, kept_;
+  std::vector<Eigen::Matrix<double, 6, 1>> feature_;
+  std::vector<double> dist_;
 };
 
 class OdeEngine final : public Engine {

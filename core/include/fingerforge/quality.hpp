@@ -86,8 +86,10 @@ struct QualityReport {
 /// Q = (∏ q_i^w_i)^(1/Σ w_i); indices with weight 0 drop out; a 0 index with weight > 0 gives 0.
 double objective(const std::map<std::string, double>& index, const std::map<std::string, double>& weights);
 
-/// All indices of one design from its simulated sets.
+/// All indices of one design from its simulated sets. The wrench hulls (a 6-D Qhull per held
+/// grasp, as costly as simulating it) are computed on `threads` threads (0: all cores); the
+/// result does not depend on the thread count.
 QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const std::vector<GraspRecord>& evaluation,
-                               const std::vector<GraspRecord>& robustness, const Pose& X_TO_expected);
+                               const std::vector<GraspRecord>& robustness, const Pose& X_TO_expected, int threads = 0);
 
 }  // namespace ff

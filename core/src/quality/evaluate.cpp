@@ -1,4 +1,8 @@
 // All indices of one design, from its simulated evaluation and robustness sets.
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/parallel_for.h>
+
 #include <sstream>
 
 #include "fingerforge/quality.hpp"
@@ -6,7 +10,7 @@
 namespace ff {
 
 QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const std::vector<GraspRecord>& evaluation,
-                               const std::vector<GraspRecord>& robustness, const Pose& X_TO_expected) {
+                               const std::vector<GraspRecord>& robustness, const Pose& X_TO_expected, int threads) {
   QualityReport q;
   q.evaluation = count_outcomes(evaluation);
   q.robustness = count_outcomes(robustness);
@@ -15,7 +19,7 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
 
   std::vector<Pose> grasps, held_poses;
   std::vector<bool> held;
-  double eps_sum = 0;
+  std::vector<const GraspRecord*> held_records;
   double radius = 0;
   for (const Vec3& v : model.object.vertices) radius = std::max(radius, (v - model.object_mass.p_com).norm());
   for (const GraspRecord& r : evaluation) {
@@ -24,8 +28,18 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
     held.push_back(r.held());
     if (!r.held()) continue;
     held_poses.push_back(r.X_TO_final);
-    eps_sum += ferrari_canny(wrench_contacts(r, model.object_mass.p_com), s.material.mu_finger_object, radius);
+    held_records.push_back(&r);
   }
+  std::vector<double> eps(held_records.size(), 0.0);
+  {
+    const int n = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
+    tbb::parallel_for(std::size_t{0}, held_records.size(), [&](std::size_t i) {
+      eps[i] = ferrari_canny(wrench_contacts(*held_records[i], model.object_mass.p_com), s.material.mu_finger_object, radius);
+    });
+  }
+  double eps_sum = 0;
+  for (double e : eps) eps_sum += e;  // in grasp order, whatever the threads did
   q.index["C"] = coverage(grasps, held, {s.quality.coverage_radius_m, s.quality.coverage_angle_rad, s.quality.coverage_angle_rad});
   q.align = alignment(held_poses, X_TO_expected, s.quality.evaluation);
   q.index["A"] = q.align.A;
