@@ -1,7 +1,10 @@
 // Layered depth images and the box decomposition, against shapes with known answers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <memory>
 #include <numbers>
+#include <random>
 
 #include "fingerforge/collision.hpp"
 #include "fingerforge/depth_image.hpp"
@@ -52,4 +55,67 @@ TEST(BoxDecomposition, CacheReturnsTheSameGeometry) {
   auto b = cached_decomposition(m, 0.001);
   EXPECT_EQ(a.get(), b.get());
   EXPECT_NE(a.get(), cached_decomposition(m, 0.002).get());
+}
+
+TEST(BoxDecomposition, CacheFreesWhatNothingUsesOnceNewerEntriesArrive) {
+  const TriMesh m = make_cylinder_mesh(0.01, 0.02, 24);
+  std::weak_ptr<const CollisionGeometry> weak;
+  {
+    auto a = cached_decomposition(m, 0.0011);
+    weak = a;
+  }
+  EXPECT_FALSE(weak.expired());  // among the recently used
+  EXPECT_EQ(weak.lock().get(), cached_decomposition(m, 0.0011).get());
+  for (int i = 0; i < 12; ++i) cached_decomposition(m, 0.0012 + 0.0001 * i);
+  EXPECT_TRUE(weak.expired());  // no user, and a dozen newer entries
+}
+
+namespace {
+// Distance from p to triangle abc by a route independent of the library's: the plane when
+// the projection falls inside, else the nearest of the three edges.
+double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 n = (b - a).cross(c - a).normalized();
+  const Vec3 q = p - n * n.dot(p - a);
+  auto side = [&](const Vec3& u, const Vec3& v) { return (v - u).cross(q - u).dot(n); };
+  if (side(a, b) >= 0 && side(b, c) >= 0 && side(c, a) >= 0) return std::abs(n.dot(p - a));
+  auto seg = [&](const Vec3& u, const Vec3& v) {
+    const double t = std::clamp((p - u).dot(v - u) / (v - u).squaredNorm(), 0.0, 1.0);
+    return (u + t * (v - u) - p).norm();
+  };
+  return std::min({seg(a, b), seg(b, c), seg(c, a)});
+}
+}  // namespace
+
+TEST(BoxDecomposition, SurfaceNormalIsThatOfTheNearestTriangle) {
+  // a fine cylinder: thin triangles, many equally near ones along shared edges
+  const TriMesh m = make_cylinder_mesh(0.01, 0.02, 200);
+  const CollisionGeometry g = decompose_into_boxes(m, 0.0005);
+  ASSERT_TRUE(g.normals);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-0.012, 0.012);
+  const double max_dist = 0.00075;
+  int found = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    double best = 1e300;
+    for (const auto& t : m.triangles)
+      best = std::min(best, distance_to_triangle(p, m.vertices[t[0]], m.vertices[t[1]], m.vertices[t[2]]));
+    Vec3 n;
+    const bool ok = g.normals->normal_at(p, max_dist, n);
+    if (best < max_dist - 1e-9) {
+      ASSERT_TRUE(ok) << i;
+      // the normal must be that of a triangle at the least distance
+      bool matches = false;
+      for (const auto& t : m.triangles) {
+        const Vec3 &a = m.vertices[t[0]], &b = m.vertices[t[1]], &c = m.vertices[t[2]];
+        if (distance_to_triangle(p, a, b, c) > best + 1e-12) continue;
+        if (((b - a).cross(c - a).normalized() - n).norm() < 1e-9) matches = true;
+      }
+      EXPECT_TRUE(matches) << i;
+      ++found;
+    } else if (best > max_dist + 1e-9) {
+      EXPECT_FALSE(ok) << i;
+    }
+  }
+  EXPECT_GT(found, 300);  // the sample reaches the surface often enough to mean something
 }

@@ -195,3 +195,40 @@ TEST(QualityV, VolumeOfExactSolids) {
   const double V = std::max(0.0, 1 - 2e-5 / 200e-6);
   EXPECT_NEAR(V, 0.9, 1e-12);
 }
+
+TEST(QualityW, MeanOverHeldGraspsWhateverTheThreadCount) {
+  // 40 held grasps, each a box pinch shifted and tilted differently, and 10 dropped ones
+  FingerShape block;
+  block.thickness_m = block.width_m = 0.010;
+  block.length_m = 0.050;
+  GraspModel m;
+  m.object = make_box_mesh(Vec3(0.01, 0.01, 0.01));
+  m.object_mass = mass_properties(m.object, 0.05);
+  m.fingers.left = m.fingers.right = finger_shape_mesh(block);
+  Scenario s;
+  std::vector<GraspRecord> records;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double radius = 0;
+  for (const Vec3& v : m.object.vertices) radius = std::max(radius, (v - m.object_mass.p_com).norm());
+  double sum = 0;
+  for (int i = 0; i < 50; ++i) {
+    GraspRecord r = record(i % 5 == 4 ? Outcome::Failure : Outcome::Success, i % 5 == 4 ? "failure: dropped" : "");
+    r.X_OT_grasp = make_pose(Vec3(0.001 * i, 0, 0), Vec3::Zero());
+    for (const auto& c : box_pinch(0.01, 0.002 + 0.003 * std::abs(u(rng)))) {
+      Contact k;
+      k.body_a = kObjectBody;
+      k.body_b = c.n.x() < 0 ? 3 : 4;
+      k.p_W = c.p_m + Vec3(0, 0.002 * u(rng), 0.002 * u(rng));
+      k.n_W = (c.n + Vec3(0, 0.2 * u(rng), 0.2 * u(rng))).normalized();
+      r.contacts_at_hold.push_back(k);
+    }
+    if (r.held()) sum += ferrari_canny(wrench_contacts(r, m.object_mass.p_com), s.material.mu_finger_object, radius);
+    records.push_back(r);
+  }
+  const double W1 = evaluate_quality(s, m, records, {}, Pose::Identity(), 1).index.at("W");
+  const double W2 = evaluate_quality(s, m, records, {}, Pose::Identity(), 2).index.at("W");
+  EXPECT_GT(W1, 0.0);
+  EXPECT_EQ(W1, W2);  // bit for bit
+  EXPECT_NEAR(W1, sum / 40, 1e-15);
+}
