@@ -17,6 +17,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -339,37 +340,21 @@ class OdeWorld final : public World {
     int id1, id2;
   };
 
-  // Keeps at most k contacts of one body pair: the deepest first, then repeatedly the one
-  // farthest (in position, and in normal direction scaled to 10 mm) from those kept. Staircase
-  // parts touching each other make dozens of redundant points; a direct LCP solve grows with
-  // the cube of their number and degenerates on near-duplicates ("LCP internal error").
+  // Keeps at most k contacts of one body pair, spread over the patch (contact_reduction.hpp);
+  // distance in position and in normal direction scaled to 10 mm, so that the two faces of an
+  // edge contact both stay.
   void reduce(std::vector<Pending>& list, std::size_t k) {
     if (list.size() <= k) return;
-    const std::size_t n = list.size();
-    feature_.resize(n);
-    dist_.assign(n, 1e300);
-    kept_.clear();
-    std::size_t best = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    feature_.resize(list.size());
+    for (std::size_t i = 0; i < list.size(); ++i) {
       const dContactGeom& g = list[i].geom;
       feature_[i] << g.pos[0], g.pos[1], g.pos[2], 0.01 * g.normal[0], 0.01 * g.normal[1], 0.01 * g.normal[2];
-      if (g.depth > list[best].geom.depth) best = i;
     }
-    std::size_t last = best;
-    dist_[best] = -1;  // taken
-    kept_.push_back(list[best]);
-    while (kept_.size() < k) {
-      std::size_t far = n;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (dist_[i] < 0) continue;
-        dist_[i] = std::min(dist_[i], (feature_[i] - feature_[last]).squaredNorm());
-        if (far == n || dist_[i] > dist_[far]) far = i;
-      }
-      if (far == n) break;
-      dist_[far] = -1;
-      last = far;
-      kept_.push_back(list[far]);
-    }
+    pick_spread_points(
+        list.size(), k, [&](std::size_t i) { return list[i].geom.depth; },
+        [&](std::size_t i, std::size_t j) { return (feature_[i] - feature_[j]).squaredNorm(); }, dist_, picked_);
+    kept_.clear();
+    for (std::size_t i : picked_) kept_.push_back(list[i]);
     list.swap(kept_);
   }
 
@@ -473,6 +458,7 @@ class OdeWorld final : public World {
   std::vector<Pending> pending_, kept_;
   std::vector<Eigen::Matrix<double, 6, 1>> feature_;
   std::vector<double> dist_;
+  std::vector<std::size_t> picked_;
 };
 
 class OdeEngine final : public Engine {

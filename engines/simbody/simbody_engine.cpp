@@ -23,6 +23,7 @@
 #include <map>
 #include <stdexcept>
 
+#include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -374,10 +375,10 @@ class SimbodyWorld final : public ff::World {
 
   // The contact patch of each touching pair of box parts, as Simbody's elastic foundation
   // resolves it (one element per mesh face inside the other part), reduced to at most
-  // kPointsPerPatch points: the deepest element, then repeatedly the one farthest from those
-  // chosen; every element's force goes to its nearest chosen point, so the patch's resultant
-  // force and, to within the point spacing, its moment are kept. A flat finger on a flat face
-  // reports the corners of its patch, as the box engines' manifolds do.
+  // kPointsPerPatch points spread over it (contact_reduction.hpp); every element's force goes
+  // to its nearest chosen point, so the patch's resultant force and, to within the point
+  // spacing, its moment are kept. A flat finger on a flat face reports the corners of its
+  // patch, as the box engines' manifolds do.
   static constexpr std::size_t kPointsPerPatch = 8;
   void read_contacts(const SimTK::State& s) {
     contacts_.clear();
@@ -390,24 +391,15 @@ class SimbodyWorld final : public ff::World {
       contact_.calcContactPatchDetailsById(s, f.getContactId(), patch_);
       const int m = patch_.getNumDetails();
       if (m == 0) continue;
-      std::vector<std::size_t> chosen;
-      std::vector<double> dist(m, 1e300);
-      std::size_t best = 0;
-      for (int k = 1; k < m; ++k)
-        if (patch_.getContactDetail(k).getDeformation() > patch_.getContactDetail(static_cast<int>(best)).getDeformation()) best = k;
-      while (chosen.size() < std::min<std::size_t>(kPointsPerPatch, m)) {
-        chosen.push_back(best);
-        const SimTK::Vec3 pc = patch_.getContactDetail(static_cast<int>(best)).getContactPoint();
-        std::size_t far = best;
-        for (int k = 0; k < m; ++k) {
-          dist[k] = std::min(dist[k], (patch_.getContactDetail(k).getContactPoint() - pc).normSqr());
-          if (dist[k] > dist[far]) far = k;
-        }
-        if (dist[far] <= 0) break;
-        best = far;
-      }
+      auto detail = [&](std::size_t k) -> const SimTK::ContactDetail& { return patch_.getContactDetail(static_cast<int>(k)); };
+      std::vector<std::size_t>& chosen = chosen_;
+      ff::pick_spread_points(
+          static_cast<std::size_t>(m), kPointsPerPatch, [&](std::size_t k) { return detail(k).getDeformation(); },
+          [&](std::size_t a, std::size_t b) { return (detail(a).getContactPoint() - detail(b).getContactPoint()).normSqr(); },
+          dist_, chosen);
       const std::size_t first = contacts_.size();
-      std::vector<double> weight(chosen.size(), 0);
+      std::vector<double>& weight = weight_;
+      weight.assign(chosen.size(), 0.0);
       for (std::size_t j = 0; j < chosen.size(); ++j) {
         ff::Contact out;
         out.body_a = sa.body;
@@ -464,6 +456,8 @@ class SimbodyWorld final : public ff::World {
   double motor_speed_ = 0, motor_force_ = 0;
   std::vector<ff::Contact> contacts_;
   SimTK::ContactPatch patch_;
+  std::vector<std::size_t> chosen_;  // scratch of read_contacts, kept so that a step allocates nothing
+  std::vector<double> dist_, weight_;
 };
 
 void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
