@@ -2,17 +2,17 @@
 // set of boxes from core, collided with ODE's dBox–dBox routine, which returns a multi-point
 // manifold (up to max_contacts points per pair); contacts are dContactApprox1 friction
 // pyramids with μ as a coefficient. The broad phase is this file's own, per pair of bodies
-// (see collide()): ODE's spaces spent a quarter of a grasp's time finding the few box pairs. The world is stepped with dWorldStep (the direct solver):
-// with QuickStep the pinched object and both fingers drift sideways together, and QuickStep
-// reorders constraints with ODE's global random generator, which would make results depend on
-// the thread schedule.
+// (see collide()): ODE's spaces spent a quarter of a grasp's time finding the few box pairs.
+// The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
+// and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
+// global random generator, which would make results depend on the thread schedule.
 #include <ode/ode.h>
 
 #include <cstdarg>
 #include <cstdio>
 
-#include <array>
 #include <algorithm>
+#include <array>
 #include <map>
 #include <mutex>
 #include <stdexcept>
