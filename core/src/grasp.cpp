@@ -6,9 +6,7 @@
 //   spent only where the physics needs it.
 #include "fingerforge/grasp.hpp"
 
-#include <tbb/global_control.h>
-#include <tbb/parallel_for.h>
-
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -18,6 +16,7 @@
 #include "fingerforge/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
+#include "parallel.hpp"
 
 namespace ff {
 
@@ -243,9 +242,7 @@ std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& gras
   expected_pose();  // once, before the workers start
   std::vector<GraspRecord> out(grasps.size());
   std::atomic<std::size_t> done{0};
-  const int n = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
-  tbb::parallel_for(std::size_t{0}, grasps.size(), [&](std::size_t i) {
+  parallel_for_index(grasps.size(), threads, [&](std::size_t i) {
     out[i] = simulate(grasps[i], expected_, {});
     const std::size_t d = ++done;
     if (progress) progress(d);

@@ -296,7 +296,8 @@ class OdeWorld final : public World {
           body_box_[i][2 * a + 1] = std::max(body_box_[i][2 * a + 1], b[2 * a + 1]);
         }
       }
-    // Joint feedback must keep its address through the step: size it for the worst case first.
+    // Joint feedback must keep its address through the step: size it for the worst case first
+    // (after clear(), resize zeroes every entry, which is what contacts without a joint report).
     const std::size_t pairs = static_cast<std::size_t>(nb) * (nb + 1) / 2;  // body pairs and plane pairs
     feedback_.resize(pairs * static_cast<std::size_t>(set_.max_contacts_per_pair));
     if (plane_)
@@ -379,10 +380,7 @@ class OdeWorld final : public World {
       c.n_W = Vec3(g.normal[0], g.normal[1], g.normal[2]);  // ODE: points into g1 from g2
       c.depth_m = g.depth;
       contacts_.push_back(c);
-      if (!dyn1 && !dyn2) {
-        feedback_[contacts_.size() - 1] = dJointFeedback{};
-        return;
-      }
+      if (!dyn1 && !dyn2) return;
       dContact ct{};
       ct.geom = g;
       const Vec3 n = corrected_normal(id1, id2, c.p_W, c.n_W);
@@ -399,9 +397,7 @@ class OdeWorld final : public World {
       ct.surface.soft_cfm = set_.contact_cfm;
       dJointID j = dJointCreateContact(world_, contact_group_, &ct);
       dJointAttach(j, b1, b2);
-      dJointFeedback& fb = feedback_[contacts_.size() - 1];
-      fb = dJointFeedback{};
-      dJointSetFeedback(j, &fb);
+      dJointSetFeedback(j, &feedback_[contacts_.size() - 1]);
     }
   }
 

@@ -392,15 +392,13 @@ class SimbodyWorld final : public ff::World {
       const int m = patch_.getNumDetails();
       if (m == 0) continue;
       auto detail = [&](std::size_t k) -> const SimTK::ContactDetail& { return patch_.getContactDetail(static_cast<int>(k)); };
-      std::vector<std::size_t>& chosen = chosen_;
       ff::pick_spread_points(
           static_cast<std::size_t>(m), kPointsPerPatch, [&](std::size_t k) { return detail(k).getDeformation(); },
           [&](std::size_t a, std::size_t b) { return (detail(a).getContactPoint() - detail(b).getContactPoint()).normSqr(); },
-          dist_, chosen);
+          dist_, chosen_);
       const std::size_t first = contacts_.size();
-      std::vector<double>& weight = weight_;
-      weight.assign(chosen.size(), 0.0);
-      for (std::size_t j = 0; j < chosen.size(); ++j) {
+      weight_.assign(chosen_.size(), 0.0);
+      for (std::size_t j = 0; j < chosen_.size(); ++j) {
         ff::Contact out;
         out.body_a = sa.body;
         out.body_b = sb.body;
@@ -409,9 +407,9 @@ class SimbodyWorld final : public ff::World {
       for (int k = 0; k < m; ++k) {
         const SimTK::ContactDetail& d = patch_.getContactDetail(k);
         std::size_t near = 0;
-        for (std::size_t j = 1; j < chosen.size(); ++j) {
-          const auto pj = patch_.getContactDetail(static_cast<int>(chosen[j])).getContactPoint();
-          const auto pn = patch_.getContactDetail(static_cast<int>(chosen[near])).getContactPoint();
+        for (std::size_t j = 1; j < chosen_.size(); ++j) {
+          const auto pj = detail(chosen_[j]).getContactPoint();
+          const auto pn = detail(chosen_[near]).getContactPoint();
           if ((d.getContactPoint() - pj).normSqr() < (d.getContactPoint() - pn).normSqr()) near = j;
         }
         ff::Contact& out = contacts_[first + near];
@@ -420,13 +418,13 @@ class SimbodyWorld final : public ff::World {
         const double w = std::abs(f_a.dot(n_el)) + 1e-12;
         out.f_a_W += f_a;
         out.p_W += w * from_simtk(d.getContactPoint());
-        out.n_W = weight[near] == 0 ? ff::Vec3(w * n_el) : ff::Vec3(out.n_W + w * n_el);
-        weight[near] += w;
+        out.n_W = weight_[near] == 0 ? ff::Vec3(w * n_el) : ff::Vec3(out.n_W + w * n_el);
+        weight_[near] += w;
         out.depth_m = std::max(out.depth_m, d.getDeformation());
       }
-      for (std::size_t j = 0; j < chosen.size(); ++j) {
+      for (std::size_t j = 0; j < chosen_.size(); ++j) {
         ff::Contact& out = contacts_[first + j];
-        out.p_W /= weight[j];
+        out.p_W /= weight_[j];
         out.n_W.normalize();
         if (out.n_W.dot(out.f_a_W) < 0) out.n_W = -out.n_W;  // into a from b: the way b pushes a
       }

@@ -1,10 +1,7 @@
 // All indices of one design, from its simulated evaluation and robustness sets.
-#include <tbb/global_control.h>
-#include <tbb/info.h>
-#include <tbb/parallel_for.h>
-
 #include <sstream>
 
+#include "../parallel.hpp"
 #include "fingerforge/quality.hpp"
 
 namespace ff {
@@ -31,13 +28,9 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
     held_records.push_back(&r);
   }
   std::vector<double> eps(held_records.size(), 0.0);
-  {
-    const int n = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(n));
-    tbb::parallel_for(std::size_t{0}, held_records.size(), [&](std::size_t i) {
-      eps[i] = ferrari_canny(wrench_contacts(*held_records[i], model.object_mass.p_com), s.material.mu_finger_object, radius);
-    });
-  }
+  parallel_for_index(held_records.size(), threads, [&](std::size_t i) {
+    eps[i] = ferrari_canny(wrench_contacts(*held_records[i], model.object_mass.p_com), s.material.mu_finger_object, radius);
+  });
   double eps_sum = 0;
   for (double e : eps) eps_sum += e;  // in grasp order, whatever the threads did
   q.index["C"] = coverage(grasps, held, {s.quality.coverage_radius_m, s.quality.coverage_angle_rad, s.quality.coverage_angle_rad});
