@@ -46,6 +46,13 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(urdfdom REQUIRED CONFIG)
 find_package(TBB REQUIRED CONFIG)
 find_package(PkgConfig REQUIRED)
+# OpenVDB 10 (libopenvdb-dev) ships its FindOpenVDB.cmake in a folder of its own; it also wants
+# libboost-iostreams-dev. The distance fields of the contact geometry (core/src/solid_field.cpp).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+find_package(OpenVDB REQUIRED)
+# FCL: exact mesh distances, the reference the fields are held against and the measured
+# clearance of imprint fingers (its fcl.pc forces C++11: the CMake config instead).
+find_package(fcl CONFIG REQUIRED)
 find_program(OPENSCAD_EXECUTABLE openscad)
 
 # A plugin is a MODULE library placed in the plugin folder.

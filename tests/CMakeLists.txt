@@ -44,7 +44,7 @@ function(ff_test name label)
 endfunction()
 
 ff_test(unit_tests unit
-  unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/collision_test.cpp unit/quality_test.cpp
+  unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/depth_image_test.cpp unit/contact_geometry_test.cpp unit/quality_test.cpp
   unit/number_text_test.cpp unit/contact_reduction_test.cpp)
 ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp)
 add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-no-entry test-plugin-duplicate)

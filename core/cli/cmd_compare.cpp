@@ -67,7 +67,7 @@ Command add_compare_command(CLI::App& app) {
             for (const auto& g : samples) grasps.push_back(g.X_OT);
 
             struct PerEngine {
-              std::string name, narrow_phase;
+              std::string name, contact_handling;
               std::vector<GraspRecord> records;
               double wall_s = 0;
               std::vector<PhysicsCheck> checks;
@@ -80,7 +80,7 @@ Command add_compare_command(CLI::App& app) {
               const GraspSimulator sim(*engine, session.model, settings);
               PerEngine r;
               r.name = name;
-              r.narrow_phase = engine->narrow_phase();
+              r.contact_handling = engine->contact_handling();
               Progress progress("compare " + s.name + " on " + name, grasps.size());
               const auto t0 = std::chrono::steady_clock::now();
               sim.nominal_record();
@@ -108,7 +108,7 @@ Command add_compare_command(CLI::App& app) {
               for (const PhysicsCheck& pc : r.checks)
                 checks.push_back({{"name", pc.name}, {"measured", pc.measured}, {"expected", pc.expected},
                                   {"tolerance", pc.tolerance}, {"unit", pc.unit}, {"pass", pc.pass()}});
-              per_engine[r.name] = {{"narrow_phase", r.narrow_phase},
+              per_engine[r.name] = {{"contact_handling", r.contact_handling},
                                     {"success_pct", 100.0 * c.success / c.total},
                                     {"misaligned_pct", 100.0 * c.misaligned / c.total},
                                     {"failure_pct", 100.0 * c.failure / c.total},
@@ -116,7 +116,7 @@ Command add_compare_command(CLI::App& app) {
                                     {"ms_per_grasp", 1e3 * r.wall_s / static_cast<double>(grasps.size())},
                                     {"physics_checks", checks}};
               char row[300];
-              std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", r.name.c_str(), r.narrow_phase.c_str(),
+              std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", r.name.c_str(), r.contact_handling.c_str(),
                             100.0 * c.success / c.total, 100.0 * c.misaligned / c.total, 100.0 * c.failure / c.total,
                             1e3 * r.wall_s / static_cast<double>(grasps.size()));
               md << row;

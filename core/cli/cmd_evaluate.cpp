@@ -35,7 +35,7 @@ Command add_evaluate_command(CLI::App& app) {
             j["scenario"] = session.scenario.name;
             j["fingers"] = {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}};
             j["engine"] = session.engine_name;
-            j["narrow_phase"] = session.engine->narrow_phase();
+            j["contact_handling"] = session.engine->contact_handling();
             j["seed"] = session.seed;
             j["nominal"] = {{"outcome", to_string(e.nominal.outcome)}, {"reason", e.nominal.reason}};
             nlohmann::json full = j;

@@ -43,12 +43,7 @@ Command add_scene_command(CLI::App& app) {
             std::vector<Part> parts{{"object", object, s.object.X_WO, "\"SteelBlue\""},
                                     {"left", m.fingers.left, X_WT * m.X_TFl_open, "\"Orange\""},
                                     {"right", m.fingers.right, X_WT * m.X_TFr_open, "\"Orange\""}};
-            TriMesh base;
-            for (const BoxPart& b : m.base_geometry->boxes) {
-              TriMesh box = make_box_mesh(b.half_extents_m, b.X_BP);
-              append(base, box);
-            }
-            parts.push_back({"gripper", base, X_WT * m.X_TG, "\"DimGray\""});
+            parts.push_back({"gripper", m.base_mesh, X_WT * m.X_TG, "\"DimGray\""});
             if (s.fixture.mesh) parts.push_back({"fixture", load_solid(*s.fixture.mesh, "fixture"), s.fixture.X_WF, "\"Tan\""});
             std::string scad = "// " + s.name + " at its nominal grasp, gripper open; made by fingerforge scene\n";
             for (Part& p : parts) {

@@ -111,7 +111,7 @@ nlohmann::json record_json(const GraspRecord& r, const Session& s) {
           {"sim_time_s", r.sim_time_s},
           {"wall_ms", r.wall_ms},
           {"engine", s.engine_name},
-          {"narrow_phase", s.engine->narrow_phase()}};
+          {"contact_handling", s.engine->contact_handling()}};
 }
 
 void print_record(const GraspRecord& r) {

@@ -12,7 +12,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "fingerforge/collision.hpp"
+#include "fingerforge/field_contacts.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
@@ -60,20 +60,18 @@ namespace {
 // Body ids in every world the protocol builds.
 constexpr int kFixture = 0, kObject = kObjectBody, kBase = 2, kLeft = 3, kRight = 4;
 
-BodyDesc static_body(const std::string& name, BodyRole role, const Pose& X, std::shared_ptr<const CollisionGeometry> g) {
+BodyDesc static_body(const std::string& name, BodyRole role, const Pose& X) {
   BodyDesc b;
   b.name = name;
   b.role = role;
   b.dynamic = false;
   b.X_WB = X;
-  b.geometry = std::move(g);
   return b;
 }
 
 // Solid-box inertia of a finger mesh's bounding box: fingers are driven by a motor along one
 // axis, so their inertia only has to be plausible, not exact.
-BodyDesc finger_body(const std::string& name, BodyRole role, const TriMesh& mesh, double mass,
-                     std::shared_ptr<const CollisionGeometry> g, const Pose& X) {
+BodyDesc finger_body(const std::string& name, BodyRole role, const TriMesh& mesh, double mass, const Pose& X) {
   BodyDesc b;
   b.name = name;
   b.role = role;
@@ -82,7 +80,6 @@ BodyDesc finger_body(const std::string& name, BodyRole role, const TriMesh& mesh
   b.p_BBcm = mp.p_com;
   b.I_Bcm = mp.I_com;
   b.X_WB = X;
-  b.geometry = std::move(g);
   return b;
 }
 
@@ -113,19 +110,26 @@ struct Failure {
 
 }  // namespace
 
+FieldSettings field_settings(const ContactSpec& c) {
+  FieldSettings f;
+  f.voxel_m = c.voxel_m;
+  f.sample_spacing_m = c.sample_spacing_m;
+  f.interior_band_m = c.interior_band_m;
+  return f;
+}
+
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh) {
   GraspModel m;
   m.scenario = s;
   m.object = object_mesh ? *object_mesh : load_solid(s.object.mesh, "object");
   m.object_mass = mass_properties(m.object, s.object.mass_kg);
-  m.object_geometry = cached_decomposition(m.object, s.object.collision_cell_m);
-  if (s.fixture.mesh) m.fixture_geometry = cached_decomposition(load_solid(*s.fixture.mesh, "fixture"), s.fixture.collision_cell_m);
+  const FieldSettings fs = field_settings(s.contact);
+  m.object_field = cached_solid_field(m.object, fs);
+  if (s.fixture.mesh) m.fixture_field = cached_solid_field(load_solid(*s.fixture.mesh, "fixture"), fs);
   require_solid(fingers.left, "left finger");
   require_solid(fingers.right, "right finger");
-  // Fingers are decomposed on the IFM cell size: fine enough for cut-outs, exact for blocks.
-  const double cell = s.fingers.ifm.cell_m;
-  m.left_geometry = cached_decomposition(fingers.left, cell);
-  m.right_geometry = cached_decomposition(fingers.right, cell);
+  m.left_field = cached_solid_field(fingers.left, fs);
+  m.right_field = cached_solid_field(fingers.right, fs);
   m.fingers = std::move(fingers);
   const double reach = std::max(-bounding_box(m.fingers.left).min.z(), -bounding_box(m.fingers.right).min.z());
   m.finger_reach_m = reach;
@@ -136,13 +140,10 @@ GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* o
   m.X_TG = Pose::Identity();
   m.X_TG.translation() = Vec3(0, 0, tip - reach);
   // The gripper body: a box behind the mount plane, wide enough to carry both open fingers.
-  auto base = std::make_shared<CollisionGeometry>();
-  BoxPart part;
   const double bx = std::max(s.gripper.base_size_m[0], gap_open + 2 * std::max(s.fingers.left.thickness_m, s.fingers.right.thickness_m));
-  part.half_extents_m = Vec3(bx / 2, s.gripper.base_size_m[1] / 2, s.gripper.base_size_m[2] / 2);
-  part.X_BP.translation() = Vec3(0, 0, -s.gripper.base_size_m[2] / 2 - 0.001);  // 1 mm behind the mount plane
-  base->boxes.push_back(part);
-  m.base_geometry = base;
+  const Vec3 half(bx / 2, s.gripper.base_size_m[1] / 2, s.gripper.base_size_m[2] / 2);
+  m.base_mesh = make_box_mesh(half, make_pose(Vec3(0, 0, -s.gripper.base_size_m[2] / 2 - 0.001), Vec3::Zero()));  // 1 mm behind the mount plane
+  m.base_field = cached_solid_field(m.base_mesh, fs);
   return m;
 }
 
@@ -158,12 +159,7 @@ WorldDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>
   d.gravity_W = Vec3(0, 0, -units::kGravity_m_s2);
   d.material = {s.material.mu_finger_object, s.material.mu_object_fixture, s.material.mu_other, s.material.restitution};
   d.settings = settings_;
-  auto empty = std::make_shared<const CollisionGeometry>();
-  d.bodies.push_back(static_body("fixture", BodyRole::Fixture, s.fixture.X_WF, m.fixture_geometry ? m.fixture_geometry : empty));
-  if (!m.fixture_geometry) {
-    d.ground_plane = true;
-    d.ground_z_m = 0;
-  }
+  d.bodies.push_back(static_body("fixture", BodyRole::Fixture, s.fixture.X_WF));
   BodyDesc obj;
   obj.name = "object";
   obj.role = BodyRole::Object;
@@ -171,21 +167,24 @@ WorldDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>
   obj.p_BBcm = m.object_mass.p_com;
   obj.I_Bcm = m.object_mass.I_com;
   obj.X_WB = X_WO;
-  obj.geometry = m.object_geometry;
   d.bodies.push_back(obj);
+  std::vector<ContactBody> geometry{{m.fixture_field, BodyRole::Fixture, false}, {m.object_field, BodyRole::Object, true}};
   if (X_WT) {
-    BodyDesc base = static_body("gripper-base", BodyRole::GripperBase, *X_WT * m.X_TG, m.base_geometry);
+    BodyDesc base = static_body("gripper-base", BodyRole::GripperBase, *X_WT * m.X_TG);
     d.bodies.push_back(base);
-    d.bodies.push_back(finger_body("finger-left", BodyRole::FingerLeft, m.fingers.left, s.gripper.finger_mass_kg,
-                                   m.left_geometry, *X_WT * m.X_TFl_open));
-    d.bodies.push_back(finger_body("finger-right", BodyRole::FingerRight, m.fingers.right, s.gripper.finger_mass_kg,
-                                   m.right_geometry, *X_WT * m.X_TFr_open));
+    d.bodies.push_back(finger_body("finger-left", BodyRole::FingerLeft, m.fingers.left, s.gripper.finger_mass_kg, *X_WT * m.X_TFl_open));
+    d.bodies.push_back(finger_body("finger-right", BodyRole::FingerRight, m.fingers.right, s.gripper.finger_mass_kg, *X_WT * m.X_TFr_open));
+    geometry.push_back({m.base_field, BodyRole::GripperBase, true});
+    geometry.push_back({m.left_field, BodyRole::FingerLeft, true});
+    geometry.push_back({m.right_field, BodyRole::FingerRight, true});
     d.base = kBase;
     d.finger_left = kLeft;
     d.finger_right = kRight;
     d.closing_axis_B = Vec3::UnitX();
     d.travel_m = s.gripper.stroke_m / 2;
   }
+  // no fixture mesh: the object rests on the ground plane z = 0
+  d.contact_model = make_field_contact_model(std::move(geometry), !m.fixture_field, 0.0, s.contact.points_per_pair);
   return d;
 }
 
@@ -334,15 +333,14 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       throw InputError(s.file.string() + ": engine." + std::string(e.what()));
     }
     // 1. Placed, fingers open: anything of the gripper inside the object or fixture? Decided
-    // by core's own box test, identical for every engine.
+    // by the same fields that make the contacts, identical for every engine.
     {
       const Pose X_WG = X_WT_start * m.X_TG, X_WL = X_WT_start * m.X_TFl_open, X_WR = X_WT_start * m.X_TFr_open;
-      const std::pair<const CollisionGeometry*, Pose> parts[] = {
-          {m.base_geometry.get(), X_WG}, {m.left_geometry.get(), X_WL}, {m.right_geometry.get(), X_WR}};
+      const std::pair<const SolidField*, Pose> parts[] = {{m.base_field.get(), X_WG}, {m.left_field.get(), X_WL}, {m.right_field.get(), X_WR}};
       for (const auto& [g, X] : parts) {
-        if (max_penetration(*g, X, *m.object_geometry, X_WO0) > 1e-4)
+        if (max_penetration(*g, X, *m.object_field, X_WO0) > 1e-4)
           return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the object");
-        if (m.fixture_geometry && max_penetration(*g, X, *m.fixture_geometry, s.fixture.X_WF) > 1e-4)
+        if (m.fixture_field && max_penetration(*g, X, *m.fixture_field, s.fixture.X_WF) > 1e-4)
           return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the fixture");
       }
     }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "fingerforge/field_contacts.hpp"
 #include "fingerforge/number_text.hpp"
 
 namespace ff {
@@ -9,10 +10,13 @@ namespace {
 
 constexpr double kG = 9.81, kMu = 0.4, kSide = 0.03, kMass = 0.05, kDt = 0.001;
 
-std::shared_ptr<const CollisionGeometry> box(const Vec3& half, const Pose& X = Pose::Identity()) {
-  auto g = std::make_shared<CollisionGeometry>();
-  g->boxes.push_back({X, half});
-  return g;
+// A plane slab's field is linear, which trilinear interpolation reproduces at any voxel: a
+// coarse one keeps a 0.6 m slab small.
+std::shared_ptr<const SolidField> slab_field() {
+  FieldSettings f;
+  f.voxel_m = 0.001;
+  f.sample_spacing_m = 0.002;
+  return cached_solid_field(make_box_mesh(Vec3(0.3, 0.03, 0.005), make_pose(Vec3(0.25, 0, -0.005), Vec3::Zero())), f);
 }
 
 // A slab tilted by theta about y with its top face through the origin, and the cube on it
@@ -29,18 +33,15 @@ WorldDesc scene(double theta, bool slab, const std::map<std::string, std::string
   f.role = BodyRole::Fixture;
   f.dynamic = false;
   f.X_WB.linear() = R;
-  Pose X_slab = Pose::Identity();
-  X_slab.translation() = Vec3(0, 0, -0.01);
-  f.geometry = slab ? box(Vec3(0.5, 0.1, 0.01), X_slab) : std::make_shared<const CollisionGeometry>();
   d.bodies.push_back(f);
   BodyDesc c;
   c.name = "object";
   c.mass_kg = kMass;
   c.I_Bcm = Mat3::Identity() * kMass * kSide * kSide / 6;
   c.X_WB.linear() = R;
-  c.X_WB.translation() = R * Vec3(0.2, 0, kSide / 2);
-  c.geometry = box(Vec3::Constant(kSide / 2));
+  c.X_WB.translation() = R * Vec3(0.05, 0, kSide / 2);
   d.bodies.push_back(c);
+  d.contact_model = contact_model_for(d, {slab ? slab_field() : nullptr, cached_solid_field(make_box_mesh(Vec3::Constant(kSide / 2)), FieldSettings{})});
   return d;
 }
 

@@ -189,14 +189,12 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     s.object.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
     s.object.mass_kg = f.number_in("mass_g", 0, 1e6, std::nullopt, true) * kGToKg;
     if (f.has("pose")) s.object.X_WO = read_pose(f.map("pose"));
-    s.object.collision_cell_m = f.number_in("collision_cell_mm", 0.05, 10, 0.5, false) * kMmToM;
     f.finish({"pose"});
   }
   if (top.has("fixture")) {
     Fields f = top.map("fixture");
     s.fixture.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
     if (f.has("pose")) s.fixture.X_WF = read_pose(f.map("pose"));
-    s.fixture.collision_cell_m = f.number_in("collision_cell_mm", 0.05, 10, 1.0) * kMmToM;
     f.finish({"pose"});
   } else {
     top.node("fixture", false);
@@ -280,6 +278,17 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     f.finish();
   } else {
     top.node("protocol", false);
+  }
+  if (top.has("contact")) {
+    Fields f = top.map("contact");
+    ContactSpec& c = s.contact;
+    c.voxel_m = f.number_in("voxel_mm", 0.02, 2, 0.2, true) * kMmToM;
+    c.sample_spacing_m = f.number_in("sample_spacing_mm", 0.1, 10, 1.0, true) * kMmToM;
+    c.interior_band_m = f.number_in("interior_band_mm", 0.1, 50, 2.0, true) * kMmToM;
+    c.points_per_pair = static_cast<int>(f.integer_in("points_per_pair", 1, 64, 8));
+    f.finish();
+  } else {
+    top.node("contact", false);
   }
   if (top.has("alignment")) {
     Fields f = top.map("alignment");

@@ -1,12 +1,14 @@
-// The Bullet engine (Bullet 3.24, double precision). Every solid arrives as box parts from
-// core: a moving body is a btCompoundShape of btBoxShapes (convex pieces with Bullet's
-// box-box manifold of up to 4 points per pair, which is what holds a pinch), a static one the
-// same compound on a static body. Margins are kept at 0.1 mm: Bullet's default 4 mm margin
-// inflates shapes and lets pinched objects float. The gripper: a kinematic base, two fingers
-// on btSliderConstraints with velocity motors capped at the grip force, coupled by the same
-// centring feedback and rack spring as in the ODE engine. Friction per pair of roles through
-// Bullet's combined-friction callback (Bullet multiplies the bodies' values otherwise).
+// The Bullet engine (Bullet 3.24, double precision). Contacts come from core
+// (contact_api.hpp): Bullet's own collision detection is switched off (every body is added
+// with collision group and mask 0, so its broad phase pairs nothing), and before each step a
+// pre-tick callback turns core's manifold of every touching pair into Bullet persistent
+// manifolds (at most 4 points each, so a pair may take several), which the sequential-impulse
+// solver then treats like its own. Each point carries its pair's μ itself, so Bullet's product
+// of per-body friction values never enters. The gripper: a kinematic base, two fingers on
+// btSliderConstraints with velocity motors capped at the grip force, coupled by the same
+// centring feedback and rack spring as in the ODE engine.
 #include <btBulletDynamicsCommon.h>
+#include <BulletCollision/CollisionDispatch/btSimulationIslandManager.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -28,14 +30,13 @@ using namespace ff;
 struct Settings {
   int solver_iterations = 100;
   double erp = 0.2;
-  double margin_m = 0.0001;
   double coupling_gain = 50.0;
   double coupling_stiffness = 1e3;
   double coupling_damping = 20;
   bool split_impulse = true;
 
   static std::map<std::string, std::string> defaults() {
-    return {{"solver_iterations", "100"}, {"erp", "0.2"}, {"margin_mm", "0.1"}, {"coupling_gain", "50"},
+    return {{"solver_iterations", "100"}, {"erp", "0.2"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
@@ -43,7 +44,6 @@ struct Settings {
       auto num = [&](double lo, double hi) { return setting_number(k, v, lo, hi); };
       if (k == "solver_iterations") solver_iterations = static_cast<int>(num(1, 10000));
       else if (k == "erp") erp = num(0, 1);
-      else if (k == "margin_mm") margin_m = num(0, 10) * 1e-3;
       else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
@@ -69,36 +69,10 @@ Pose ffpose(const btTransform& T) {
   return X;
 }
 
-// Each collision object carries its body id (user index) and a pointer to its world's
-// material table (user pointer), so that the global callbacks can give every pair its μ.
-struct MaterialTable {
-  ContactMaterial material;
-  std::vector<BodyRole> roles;
-  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : roles[id]; }
-};
-btScalar combined_friction(const btCollisionObject* a, const btCollisionObject* b) {
-  const auto* t = static_cast<const MaterialTable*>(a->getUserPointer());
-  if (!t) t = static_cast<const MaterialTable*>(b->getUserPointer());
-  if (!t) return a->getFriction() * b->getFriction();
-  return t->material.mu(t->role(a->getUserIndex()), t->role(b->getUserIndex()));
-}
-btScalar combined_restitution(const btCollisionObject* a, const btCollisionObject* b) {
-  const auto* t = static_cast<const MaterialTable*>(a->getUserPointer());
-  if (!t) t = static_cast<const MaterialTable*>(b->getUserPointer());
-  return t ? t->material.restitution : 0;
-}
-
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(const WorldDesc& d)
       : desc_(d), set_(d.settings), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
-    static std::once_flag once;
-    std::call_once(once, [] {
-      gCalculateCombinedFrictionCallback = &combined_friction;
-      gCalculateCombinedRestitutionCallback = &combined_restitution;
-    });
-    table_.material = d.material;
-    for (const auto& b : d.bodies) table_.roles.push_back(b.role);
     world_.setGravity(bt(d.gravity_W));
     btContactSolverInfo& info = world_.getSolverInfo();
     info.m_numIterations = set_.solver_iterations;
@@ -107,17 +81,21 @@ class BulletWorld final : public World {
     info.m_splitImpulse = set_.split_impulse;
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
     info.m_timeStep = d.time_step_s;
-    if (d.ground_plane) {
-      auto shape = std::make_unique<btStaticPlaneShape>(btVector3(0, 0, 1), d.ground_z_m);
-      add_rigid(-1, shape.get(), 0, btVector3(0, 0, 0), btTransform::getIdentity(), false);
-      shapes_.push_back(std::move(shape));
-    }
+    // One solver group for the whole world: Bullet's islands come from its own broad phase,
+    // which pairs nothing here, so split islands would separate bodies that core found touching.
+    world_.getSimulationIslandManager()->setSplitIslands(false);
+    world_.setInternalTickCallback(&BulletWorld::pre_tick, this, true);
+    if (d.contact_model) query_ = d.contact_model->make_query();
+    // the ground (body −1 of core's contacts): a static body without a shape of its own
+    ground_ = add_rigid(-1, &empty_, 0, btVector3(0, 0, 0), btTransform::getIdentity(), false);
     bodies_.resize(d.bodies.size(), nullptr);
     X_BC_.resize(d.bodies.size(), Pose::Identity());
+    X_WB_.resize(d.bodies.size(), Pose::Identity());
     for (std::size_t i = 0; i < d.bodies.size(); ++i) add_body(static_cast<int>(i), d.bodies[i]);
     if (d.base >= 0) add_gripper();
   }
   ~BulletWorld() override {
+    release_manifolds();
     for (auto& c : constraints_) world_.removeConstraint(c.get());
     for (auto& b : rigid_) world_.removeRigidBody(b.get());
   }
@@ -193,10 +171,10 @@ class BulletWorld final : public World {
     btRigidBody::btRigidBodyConstructionInfo ci(mass, ms.get(), shape, inertia);
     auto body = std::make_unique<btRigidBody>(ci);
     body->setUserIndex(id);
-    body->setUserPointer(&table_);
     body->setActivationState(DISABLE_DEACTIVATION);
     if (kinematic) body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    world_.addRigidBody(body.get());
+    // group 0, mask 0: Bullet's broad phase pairs this body with nothing; contacts are core's
+    world_.addRigidBody(body.get(), 0, 0);
     btRigidBody* raw = body.get();
     motion_.push_back(std::move(ms));
     rigid_.push_back(std::move(body));
@@ -216,21 +194,8 @@ class BulletWorld final : public World {
       principal = eig.eigenvalues();
     }
     X_BC_[id] = X_BC;
-    auto compound = std::make_unique<btCompoundShape>(true, bd.geometry ? static_cast<int>(bd.geometry->boxes.size()) : 0);
-    if (bd.geometry)
-      for (const BoxPart& part : bd.geometry->boxes) {
-        auto box = std::make_unique<btBoxShape>(bt(part.half_extents_m));
-        box->setMargin(std::min(set_.margin_m, part.half_extents_m.minCoeff() * 0.5));
-        compound->addChildShape(bt(X_BC.inverse() * part.X_BP), box.get());
-        shapes_.push_back(std::move(box));
-      }
     const bool kinematic = bd.role == BodyRole::GripperBase;
-    if (compound->getNumChildShapes() == 0 && !bd.dynamic && !kinematic) {
-      shapes_.push_back(std::move(compound));
-      return;  // nothing to collide (a fixture-less scene's empty fixture)
-    }
-    bodies_[id] = add_rigid(id, compound.get(), bd.dynamic ? bd.mass_kg : 0.0, bt(principal), bt(bd.X_WB * X_BC), kinematic);
-    shapes_.push_back(std::move(compound));
+    bodies_[id] = add_rigid(id, &empty_, bd.dynamic ? bd.mass_kg : 0.0, bt(principal), bt(bd.X_WB * X_BC), kinematic);
   }
 
   void add_gripper() {
@@ -278,16 +243,56 @@ class BulletWorld final : public World {
     bodies_[desc_.finger_right]->applyCentralForce(bt(Vec3(axis_W_ * r.force_N)));
   }
 
+  static void pre_tick(btDynamicsWorld* w, btScalar) { static_cast<BulletWorld*>(w->getWorldUserInfo())->inject_contacts(); }
+
+  void release_manifolds() {
+    for (btPersistentManifold* m : manifolds_) dispatcher_.releaseManifold(m);
+    manifolds_.clear();
+  }
+
+  btRigidBody* rigid(int id) const { return id < 0 ? ground_ : bodies_[id]; }
+
+  // Core's manifold for the poses at the start of this step, as Bullet manifolds of at most
+  // MANIFOLD_CACHE_SIZE points (a pair with more gets several). A point's normal on B points
+  // from B towards A; the point on A lies `depth` behind the one on B along it.
+  void inject_contacts() {
+    release_manifolds();
+    points_.clear();
+    if (!query_) return;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) X_WB_[i] = body_state(static_cast<int>(i)).X_WB;
+    query_->find(X_WB_, true, points_);
+    btPersistentManifold* m = nullptr;
+    int last_a = -2, last_b = -2;
+    for (const ContactPoint& p : points_) {
+      btRigidBody *A = rigid(p.body_a), *B = rigid(p.body_b);
+      if (!m || p.body_a != last_a || p.body_b != last_b || m->getNumContacts() >= MANIFOLD_CACHE_SIZE) {
+        m = dispatcher_.getNewManifold(A, B);
+        manifolds_.push_back(m);
+        last_a = p.body_a;
+        last_b = p.body_b;
+      }
+      const btVector3 n = bt(p.n_W);
+      const btVector3 on_B = bt(Vec3(p.p_W + 0.5 * p.depth_m * p.n_W)), on_A = bt(Vec3(p.p_W - 0.5 * p.depth_m * p.n_W));
+      btManifoldPoint pt(A->getWorldTransform().invXform(on_A), B->getWorldTransform().invXform(on_B), n, -p.depth_m);
+      pt.m_positionWorldOnA = on_A;
+      pt.m_positionWorldOnB = on_B;
+      pt.m_combinedFriction = desc_.material.mu(role(p.body_a), role(p.body_b));
+      pt.m_combinedRestitution = desc_.material.restitution;
+      m->addManifoldPoint(pt, true);
+    }
+  }
+
+  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
+
+  // The forces of the step just taken, from the impulses Bullet applied at core's points (in
+  // the order core gave them).
   void read_contacts() {
     contacts_.clear();
     const double dt = desc_.time_step_s;
-    const int n = dispatcher_.getNumManifolds();
-    for (int m = 0; m < n; ++m) {
-      const btPersistentManifold* pm = dispatcher_.getManifoldByIndexInternal(m);
+    for (const btPersistentManifold* pm : manifolds_) {
       const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
       for (int k = 0; k < pm->getNumContacts(); ++k) {
         const btManifoldPoint& p = pm->getContactPoint(k);
-        if (p.getDistance() > 1e-5) continue;  // kept by Bullet for the next steps, not touching
         Contact c;
         c.body_a = a;
         c.body_b = b;
@@ -300,23 +305,21 @@ class BulletWorld final : public World {
         contacts_.push_back(c);
       }
     }
-    // the order of Bullet's manifolds follows its broadphase; sort so that reports are stable
-    std::sort(contacts_.begin(), contacts_.end(), [](const Contact& x, const Contact& y) {
-      if (x.body_a != y.body_a) return x.body_a < y.body_a;
-      if (x.body_b != y.body_b) return x.body_b < y.body_b;
-      return std::lexicographical_compare(x.p_W.data(), x.p_W.data() + 3, y.p_W.data(), y.p_W.data() + 3);
-    });
   }
 
   WorldDesc desc_;
   Settings set_;
-  MaterialTable table_;
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
   btDiscreteDynamicsWorld world_;
-  std::vector<std::unique_ptr<btCollisionShape>> shapes_;
+  btEmptyShape empty_;  // every body's shape: collision is core's
+  btRigidBody* ground_ = nullptr;
+  std::unique_ptr<ContactQuery> query_;
+  std::vector<btPersistentManifold*> manifolds_;
+  std::vector<Pose> X_WB_;
+  std::vector<ContactPoint> points_;
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_;
   std::vector<std::unique_ptr<btRigidBody>> rigid_;
   std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
@@ -331,13 +334,13 @@ class BulletWorld final : public World {
 class BulletEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
-  std::string narrow_phase() const override { return "bullet box-box (compound of core's box parts)"; }
+  std::string contact_handling() const override { return "core field contacts as injected Bullet manifolds (sequential impulses)"; }
   std::unique_ptr<World> build(const WorldDesc& d) const override { return std::make_unique<BulletWorld>(d); }
 };
 
-const char* const kCaps[] = {"box-parts", "multi-point-manifold", "double-precision", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
+const char* const kCaps[] = {"core-contacts", "double-precision", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 
 }  // namespace
 
-FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "bullet", "0.1.0", "Bullet 3.24 (double): compound box parts, sequential impulses",
+FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "bullet", "0.1.0", "Bullet 3.24 (double): core contacts as injected manifolds, sequential impulses",
                    BulletEngine, kCaps)

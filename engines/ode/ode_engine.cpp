@@ -1,9 +1,7 @@
-// The ODE engine. Contact strategy (measured, see docs/engines.md): every solid arrives as a
-// set of boxes from core, collided with ODE's dBox–dBox routine, which returns a multi-point
-// manifold (up to max_contacts points per pair); contacts are dContactApprox1 friction
-// pyramids with μ as a coefficient. The broad phase is this file's own, per pair of bodies
-// (see collide()): ODE's spaces spent a quarter of a grasp's time finding the few box pairs.
-// The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
+// The ODE engine. Contacts come from core (contact_api.hpp): before each step the world asks
+// its ContactQuery for the manifold of every touching pair and makes each point a contact joint,
+// a dContactApprox1 friction pyramid with μ as a coefficient. ODE's own collision (geoms,
+// spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
 // and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
 // global random generator, which would make results depend on the thread schedule.
 #include <ode/ode.h>
@@ -12,12 +10,10 @@
 #include <cstdio>
 
 #include <algorithm>
-#include <array>
 #include <map>
 #include <mutex>
 #include <stdexcept>
 
-#include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -32,8 +28,6 @@ struct Settings {
   double cfm = 1e-10;
   double contact_erp = 0.2;
   double contact_cfm = 1e-6;
-  int max_contacts = 8;            // per pair of box parts (dCollide)
-  int max_contacts_per_pair = 6;   // per pair of bodies, after reduction (docs/performance.md)
   double coupling_gain = 50.0;  // 1/s: finger-centring feedback on the motor targets
   double coupling_stiffness = 1e3;  // N/m: the rack, as a spring between the two joint positions
   double coupling_damping = 20;     // N·s/m
@@ -41,8 +35,8 @@ struct Settings {
 
   static std::map<std::string, std::string> defaults() {
     return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
-            {"contact_cfm", "1e-6"}, {"max_contacts", "8"},    {"coupling_gain", "50"},
-            {"max_contacts_per_pair", "6"}, {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
+            {"contact_cfm", "1e-6"}, {"coupling_gain", "50"},
+            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
             {"surface_layer_mm", "0.05"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
@@ -52,8 +46,6 @@ struct Settings {
       else if (k == "cfm") cfm = num(0, 1);
       else if (k == "contact_erp") contact_erp = num(0, 1);
       else if (k == "contact_cfm") contact_cfm = num(0, 1);
-      else if (k == "max_contacts") max_contacts = static_cast<int>(num(1, 64));
-      else if (k == "max_contacts_per_pair") max_contacts_per_pair = static_cast<int>(num(1, 1000));
       else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
@@ -118,19 +110,15 @@ class OdeWorld final : public World {
     dWorldSetCFM(world_, set_.cfm);
     dWorldSetContactSurfaceLayer(world_, set_.surface_layer_m);
     dWorldSetAutoDisableFlag(world_, 0);
-    if (d.ground_plane) plane_ = dCreatePlane(nullptr, 0, 0, 1, d.ground_z_m);
+    if (d.contact_model) query_ = d.contact_model->make_query();
     bodies_.resize(d.bodies.size(), nullptr);
-    geoms_.resize(d.bodies.size());
-    aabbs_.resize(d.bodies.size());
     com_.resize(d.bodies.size(), Vec3::Zero());
+    X_WB_.resize(d.bodies.size(), Pose::Identity());
     for (std::size_t i = 0; i < d.bodies.size(); ++i) add_body(static_cast<int>(i), d.bodies[i]);
     if (d.base >= 0) add_gripper();
   }
   ~OdeWorld() override {
     dJointGroupDestroy(contact_group_);
-    for (const auto& list : geoms_)
-      for (dGeomID g : list) dGeomDestroy(g);
-    if (plane_) dGeomDestroy(plane_);
     dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);
     dThreadingFreeImplementation(threading_);
@@ -214,26 +202,6 @@ class OdeWorld final : public World {
     }
     bodies_[id] = body;
     if (body) set_body_pose(id, bd.X_WB);
-    if (!bd.geometry) return;
-    for (const BoxPart& part : bd.geometry->boxes) {
-      const Vec3 size = 2 * part.half_extents_m;
-      dGeomID g = dCreateBox(nullptr, size.x(), size.y(), size.z());
-      geoms_[id].push_back(g);
-      dMatrix3 R;
-      if (body) {
-        dGeomSetBody(g, body);
-        const Vec3 p = part.X_BP.translation() - com_[id];
-        dGeomSetOffsetPosition(g, p.x(), p.y(), p.z());
-        to_ode(part.X_BP.linear(), R);
-        dGeomSetOffsetRotation(g, R);
-      } else {
-        const Pose X = bd.X_WB * part.X_BP;
-        dGeomSetPosition(g, X.translation().x(), X.translation().y(), X.translation().z());
-        to_ode(X.linear(), R);
-        dGeomSetRotation(g, R);
-      }
-    }
-    aabbs_[id].resize(geoms_[id].size());
   }
 
   void add_gripper() {
@@ -268,176 +236,63 @@ class OdeWorld final : public World {
 
   BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
 
-  // World AABB of one part, as ODE lays it out: min x, max x, min y, max y, min z, max z.
-  using Box6 = std::array<dReal, 6>;
-  static bool overlap(const Box6& a, const Box6& b) {
-    // touching counts (as in ODE's spaces): resting faces meet exactly
-    return !(a[0] > b[1] || b[0] > a[1] || a[2] > b[3] || b[2] > a[3] || a[4] > b[5] || b[4] > a[5]);
-  }
-
-  // The broad phase. A world has at most five bodies, but hundreds of box parts, and nearly
-  // every part of a body touches its neighbours, so a space over all parts tests mostly pairs
-  // that can never collide. Here: per pair of bodies that may touch (not both static, not a
-  // finger and the base it slides on), if their bounding boxes overlap, the parts of each
-  // that reach into the other's box are tested against each other. Pairs are visited in body
-  // id order and parts in their order, so the joints, and so the solution, have one fixed
-  // order that depends on nothing else.
+  // Core's manifold for the current poses; each point becomes a contact joint (none between
+  // two bodies that do not move: the base touching the fixture is reported, not resolved).
   void collide() {
     contacts_.clear();
-    feedback_.clear();
-    const int nb = static_cast<int>(bodies_.size());
-    body_box_.assign(nb, Box6{1e300, -1e300, 1e300, -1e300, 1e300, -1e300});
-    for (int i = 0; i < nb; ++i)
-      for (std::size_t k = 0; k < geoms_[i].size(); ++k) {
-        Box6& b = aabbs_[i][k];
-        dGeomGetAABB(geoms_[i][k], b.data());
-        for (int a = 0; a < 3; ++a) {
-          body_box_[i][2 * a] = std::min(body_box_[i][2 * a], b[2 * a]);
-          body_box_[i][2 * a + 1] = std::max(body_box_[i][2 * a + 1], b[2 * a + 1]);
-        }
-      }
-    // Joint feedback must keep its address through the step: size it for the worst case first
-    // (after clear(), resize zeroes every entry, which is what contacts without a joint report).
-    const std::size_t pairs = static_cast<std::size_t>(nb) * (nb + 1) / 2;  // body pairs and plane pairs
-    feedback_.resize(pairs * static_cast<std::size_t>(set_.max_contacts_per_pair));
-    if (plane_)
-      for (int j = 0; j < nb; ++j) {
-        if (!bodies_[j]) continue;
-        pending_.clear();
-        for (std::size_t k = 0; k < geoms_[j].size(); ++k)
-          if (aabbs_[j][k][4] <= desc_.ground_z_m) add_contacts(plane_, geoms_[j][k], -1, j);
-        flush_pair();
-      }
-    for (int i = 0; i < nb; ++i)
-      for (int j = i + 1; j < nb; ++j) {
-        dBodyID bi = bodies_[i], bj = bodies_[j];
-        if (!bi && !bj) continue;                         // static against static
-        if (bi && bj && dAreConnected(bi, bj)) continue;  // a finger and the base it slides on
-        if (geoms_[i].empty() || geoms_[j].empty() || !overlap(body_box_[i], body_box_[j])) continue;
-        near_i_.clear();
-        near_j_.clear();
-        for (std::size_t k = 0; k < geoms_[i].size(); ++k)
-          if (overlap(aabbs_[i][k], body_box_[j])) near_i_.push_back(k);
-        for (std::size_t k = 0; k < geoms_[j].size(); ++k)
-          if (overlap(aabbs_[j][k], body_box_[i])) near_j_.push_back(k);
-        pending_.clear();
-        for (std::size_t a : near_i_)
-          for (std::size_t b : near_j_)
-            if (overlap(aabbs_[i][a], aabbs_[j][b])) add_contacts(geoms_[i][a], geoms_[j][b], i, j);
-        flush_pair();
-      }
-    feedback_.resize(contacts_.size());
+    points_.clear();
+    if (!query_) return;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) X_WB_[i] = body_state(static_cast<int>(i)).X_WB;
+    query_->find(X_WB_, true, points_);
+    // joint feedback must keep its address through the step: sized before any joint is made
+    feedback_.assign(points_.size(), dJointFeedback{});
+    reversed_.assign(points_.size(), false);
+    for (const ContactPoint& p : points_) add_joint(p);
   }
 
-  // Reduces the pending contacts of one body pair and turns them into contacts and joints.
-  void flush_pair() {
-    if (pending_.empty()) return;
-    reduce(pending_, static_cast<std::size_t>(set_.max_contacts_per_pair));
-    for (const Pending& c : pending_) add_joint(c);
-  }
-
-  struct Pending {
-    dContactGeom geom;
-    int id1, id2;
-  };
-
-  // Keeps at most k contacts of one body pair, spread over the patch (contact_reduction.hpp);
-  // distance in position and in normal direction scaled to 10 mm, so that the two faces of an
-  // edge contact both stay.
-  void reduce(std::vector<Pending>& list, std::size_t k) {
-    if (list.size() <= k) return;
-    feature_.resize(list.size());
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const dContactGeom& g = list[i].geom;
-      feature_[i] << g.pos[0], g.pos[1], g.pos[2], 0.01 * g.normal[0], 0.01 * g.normal[1], 0.01 * g.normal[2];
-    }
-    pick_spread_points(
-        list.size(), k, [&](std::size_t i) { return list[i].geom.depth; },
-        [&](std::size_t i, std::size_t j) { return (feature_[i] - feature_[j]).squaredNorm(); }, dist_, picked_);
-    kept_.clear();
-    for (std::size_t i : picked_) kept_.push_back(list[i]);
-    list.swap(kept_);
-  }
-
-  // Narrow phase of one pair of parts, g1 of body id1 < id2 of g2 (id −1: the ground plane).
-  void add_contacts(dGeomID g1, dGeomID g2, int id1, int id2) {
-    dContactGeom cg[64];
-    const int n = dCollide(g1, g2, set_.max_contacts, cg, sizeof(dContactGeom));
-    for (int i = 0; i < n; ++i) pending_.push_back(Pending{cg[i], id1, id2});
-  }
-
-  void add_joint(const Pending& pc) {
-    const dContactGeom& g = pc.geom;
-    const int id1 = pc.id1, id2 = pc.id2;
-    dBodyID b1 = id1 < 0 ? nullptr : bodies_[id1], b2 = bodies_[id2];
+  void add_joint(const ContactPoint& p) {
+    dBodyID b1 = p.body_a < 0 ? nullptr : bodies_[p.body_a], b2 = p.body_b < 0 ? nullptr : bodies_[p.body_b];
     const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
-    const double mu = desc_.material.mu(role(id1), role(id2));
-    {
-      Contact c;
-      c.body_a = id1;
-      c.body_b = id2;
-      c.p_W = Vec3(g.pos[0], g.pos[1], g.pos[2]);
-      c.n_W = Vec3(g.normal[0], g.normal[1], g.normal[2]);  // ODE: points into g1 from g2
-      c.depth_m = g.depth;
-      contacts_.push_back(c);
-      if (!dyn1 && !dyn2) return;
-      dContact ct{};
-      ct.geom = g;
-      const Vec3 n = corrected_normal(id1, id2, c.p_W, c.n_W);
-      for (int a = 0; a < 3; ++a) ct.geom.normal[a] = n[a];
-      contacts_.back().n_W = n;
-      ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
-      if (desc_.material.restitution > 0) {
-        ct.surface.mode |= dContactBounce;
-        ct.surface.bounce = desc_.material.restitution;
-        ct.surface.bounce_vel = 0.01;
-      }
-      ct.surface.mu = mu;
-      ct.surface.soft_erp = set_.contact_erp;
-      ct.surface.soft_cfm = set_.contact_cfm;
-      dJointID j = dJointCreateContact(world_, contact_group_, &ct);
-      dJointAttach(j, b1, b2);
-      dJointSetFeedback(j, &feedback_[contacts_.size() - 1]);
+    Contact c;
+    c.body_a = p.body_a;
+    c.body_b = p.body_b;
+    c.p_W = p.p_W;
+    c.n_W = p.n_W;
+    c.depth_m = p.depth_m;
+    contacts_.push_back(c);
+    if (!dyn1 && !dyn2) return;
+    dContact ct{};
+    for (int a = 0; a < 3; ++a) {
+      ct.geom.pos[a] = p.p_W[a];
+      ct.geom.normal[a] = p.n_W[a];  // ODE: the normal points into body 1 from body 2, as ours
     }
-  }
-
-  // The contact normal from the true surfaces instead of the box faces (see SurfaceNormals).
-  // Candidates, both as "into a from b": b's outward normal and a's inward one. Nearly
-  // opposite surfaces (a tangent contact) average them; otherwise the candidate nearer the box
-  // normal is the face of a face-against-edge contact and wins.
-  Vec3 corrected_normal(int a, int b, const Vec3& p_W, const Vec3& raw) const {
-    Vec3 cand[2];
-    int n = 0;
-    auto lookup = [&](int id, double sign) {
-      if (id < 0) return;
-      const auto& geom = desc_.bodies[id].geometry;
-      if (!geom || !geom->normals) return;
-      const Pose X = body_state(id).X_WB;
-      Vec3 n_B;
-      if (geom->normals->normal_at(X.inverse() * p_W, 1.5 * geom->cell_m, n_B)) cand[n++] = sign * (X.linear() * n_B);
-    };
-    lookup(b, 1.0);
-    lookup(a, -1.0);
-    if (n == 0) return raw;
-    if (n == 2 && cand[0].dot(cand[1]) > 0.9) return (cand[0] + cand[1]).normalized();
-    const Vec3* best = &cand[0];
-    if (n == 2 && cand[1].dot(raw) > cand[0].dot(raw)) best = &cand[1];
-    // A staircase tilts the box normal by up to 45° from the true surface; a lookup further
-    // off than 60° found another surface (a point near an edge of the solid) and is not used.
-    return best->dot(raw) > 0.5 ? *best : raw;
+    ct.geom.depth = p.depth_m;
+    ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    if (desc_.material.restitution > 0) {
+      ct.surface.mode |= dContactBounce;
+      ct.surface.bounce = desc_.material.restitution;
+      ct.surface.bounce_vel = 0.01;
+    }
+    ct.surface.mu = desc_.material.mu(role(p.body_a), role(p.body_b));
+    ct.surface.soft_erp = set_.contact_erp;
+    ct.surface.soft_cfm = set_.contact_cfm;
+    dJointID j = dJointCreateContact(world_, contact_group_, &ct);
+    dJointAttach(j, b1, b2);
+    dJointSetFeedback(j, &feedback_[contacts_.size() - 1]);
+    // ODE swaps the bodies of a joint whose first body is the world: f1 is then b's force
+    reversed_[contacts_.size() - 1] = b1 == nullptr;
   }
 
   void read_forces() {
     for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i)
-      contacts_[i].f_a_W = Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
+      contacts_[i].f_a_W = (reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
   }
 
   WorldDesc desc_;
   Settings set_;
   dWorldID world_;
   dThreadingImplementationID threading_;
-  dGeomID plane_ = nullptr;
-  std::vector<std::vector<dGeomID>> geoms_;  // box parts per body id
+  std::unique_ptr<ContactQuery> query_;
   dJointGroupID contact_group_;
   std::vector<dBodyID> bodies_;
   std::vector<Vec3> com_;
@@ -447,20 +302,16 @@ class OdeWorld final : public World {
   double motor_speed_ = 0, motor_force_ = 0;
   std::vector<Contact> contacts_;
   std::vector<dJointFeedback> feedback_;  // one per contact; ODE writes into them during the step
-  // scratch of collide() and reduce(), kept so that a step allocates nothing
-  std::vector<std::vector<Box6>> aabbs_;
-  std::vector<Box6> body_box_;
-  std::vector<std::size_t> near_i_, near_j_;
-  std::vector<Pending> pending_, kept_;
-  std::vector<Eigen::Matrix<double, 6, 1>> feature_;
-  std::vector<double> dist_;
-  std::vector<std::size_t> picked_;
+  std::vector<bool> reversed_;
+  // scratch of collide(), kept so that a step allocates nothing
+  std::vector<Pose> X_WB_;
+  std::vector<ContactPoint> points_;
 };
 
 class OdeEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
-  std::string narrow_phase() const override { return "ode dBox-dBox (multi-point manifold)"; }
+  std::string contact_handling() const override { return "core field contacts as ODE contact joints (dWorldStep)"; }
   std::unique_ptr<World> build(const WorldDesc& d) const override {
     Settings check(d.settings);  // throws std::invalid_argument naming a bad setting
     (void)check;
@@ -468,9 +319,9 @@ class OdeEngine final : public Engine {
   }
 };
 
-const char* const kCaps[] = {"box-parts", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
+const char* const kCaps[] = {"core-contacts", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 
 }  // namespace
 
-FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "ode", "0.1.0", "Open Dynamics Engine 0.16 (dWorldStep, box-part contacts)",
+FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "ode", "0.1.0", "Open Dynamics Engine 0.16 (dWorldStep, core contacts as contact joints)",
                    OdeEngine, kCaps)

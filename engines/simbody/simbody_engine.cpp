@@ -1,18 +1,19 @@
 // The Simbody engine (built as C++17: Simbody.h does not compile as C++20). Bodies are Simbody
-// mobilized bodies integrated by an error-controlled integrator; contact is Simbody's own
-// compliant contact (CompliantContactSubsystem, elastic-foundation model on triangle meshes):
-// every box part that core hands over becomes a closed triangle mesh, its faces subdivided so
-// that the foundation's springs (one per face) resolve a contact patch. Contact is penalty
-// based and friction is regularized (Simbody's Stribeck law with a transition velocity vt),
-// so a held object creeps at about vt·(tangential load)/(μ·normal load) instead of sticking:
-// the physics tests state that creep for engines without the "stiction" capability.
+// mobilized bodies integrated by an error-controlled integrator. Contact is compliant, on core's
+// contact points (contact_api.hpp): at every force evaluation of the integrator the world asks
+// its ContactQuery for every surface sample inside another body's field and applies, at each,
+//   normal force   f_n = (E/h)·A·δ·(1 + 3/2·c·δ̇), ≥ 0    elastic foundation of a layer of
+//                  modulus E and thickness h under the sample's area A, Hunt–Crossley damping c;
+//   friction       f_t = −μ·f_n·min(1, |v_t|/v_s)·v_t/|v_t|   regularized Coulomb: below the
+//                  transition velocity v_s it is viscous, so a held object creeps at about
+//                  v_s·(tangential load)/(μ·normal load) instead of sticking (the physics tests
+//                  state that creep for engines without the "stiction" capability).
+// Simbody's own contact subsystem is not used.
 //
-// Mapping of the scenario's contact material to Simbody's ContactMaterial (docs/engines.md):
-//   μ (per pair of roles) → static = dynamic friction, solved per role so that Simbody's
-//                           harmonic-mean combination 2μ1μ2/(μ1+μ2) reproduces each pair's μ;
-//   restitution e         → Hunt–Crossley dissipation c = (1 − e)/impact_speed (Simbody: e = 1 − c·v);
-//   stiffness             → the elastic modulus E of a layer of thickness h (settings
-//                           elastic_modulus_mpa, layer_thickness_mm): pressure = E·depth/h.
+// Mapping of the scenario's contact material (docs/engines.md):
+//   μ (per pair of roles) → the pair's μ itself;
+//   restitution e         → c = (1 − e)/impact_speed (Hunt–Crossley: e ≈ 1 − c·v at impact speed v);
+//   stiffness             → E/h (settings elastic_modulus_mpa, layer_thickness_mm): pressure = E·δ/h.
 #include <Simbody.h>
 
 #include <algorithm>
@@ -23,7 +24,6 @@
 #include <map>
 #include <stdexcept>
 
-#include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -41,8 +41,6 @@ struct Settings {
   double transition_velocity = 0.01;  // m/s (Simbody's default)
   double accuracy = 1e-2;
   std::string integrator = "semi-explicit-euler2";
-  double mesh_cell = 10e-3;  // m: largest face of a box part's contact mesh
-  int max_cells = 8;       // per box edge
   double motor_band = 0.05;  // m/s: speed error at which the finger motor saturates
   double coupling_gain = 50.0;
   double coupling_stiffness = 1e3;
@@ -52,7 +50,7 @@ struct Settings {
   static std::map<std::string, std::string> defaults() {
     return {{"elastic_modulus_mpa", "10"},     {"layer_thickness_mm", "1"},      {"impact_speed_m_s", "0.1"},
             {"transition_velocity_mm_s", "10"}, {"accuracy", "1e-2"}, {"integrator", "semi-explicit-euler2"},
-            {"mesh_cell_mm", "10"}, {"max_cells_per_edge", "8"},             {"motor_band_mm_s", "50"},        {"coupling_gain", "50"},
+            {"motor_band_mm_s", "50"},        {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"stop_stiffness_n_m", "1e5"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
@@ -68,9 +66,7 @@ struct Settings {
           throw std::invalid_argument("settings.integrator: '" + v +
                                       "' is not a simbody integrator; known: rk-merson, rk3, semi-explicit-euler2, cpodes");
         integrator = v;
-      } else if (k == "mesh_cell_mm") mesh_cell = num(0.1, 1000) * 1e-3;
-      else if (k == "max_cells_per_edge") max_cells = static_cast<int>(num(1, 1000));
-      else if (k == "motor_band_mm_s") motor_band = num(1e-3, 1e4) * 1e-3;
+      } else if (k == "motor_band_mm_s") motor_band = num(1e-3, 1e4) * 1e-3;
       else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
@@ -96,62 +92,6 @@ Pose from_simtk(const SimTK::Transform& X) {
   return P;
 }
 
-// A box as a closed triangle mesh, each face a grid of squares of at most `cell` (but at most
-// max_cells_per_edge per edge, so a 1 m fixture slab stays a few hundred faces): the elastic
-// foundation puts one spring at each face's centroid, so a face much larger than the contact
-// patch would miss it.
-SimTK::ContactGeometry::TriangleMesh box_mesh(const ff::Vec3& h, double cell, int max_cells_per_edge) {
-  SimTK::Array_<SimTK::Vec3> verts;
-  SimTK::Array_<int> faces;
-  std::map<std::array<long, 3>, int> index;  // shared vertices along face borders keep the mesh closed
-  auto vertex = [&](const ff::Vec3& p) {
-    const std::array<long, 3> key{std::lround(p.x() * 1e9), std::lround(p.y() * 1e9), std::lround(p.z() * 1e9)};
-    auto [it, fresh] = index.emplace(key, static_cast<int>(verts.size()));
-    if (fresh) verts.push_back(to_simtk(p));
-    return it->second;
-  };
-  int n[3];
-  for (int a = 0; a < 3; ++a) n[a] = std::clamp(static_cast<int>(std::ceil(2 * h[a] / cell - 1e-9)), 1, max_cells_per_edge);
-  for (int axis = 0; axis < 3; ++axis) {
-    const int u = (axis + 1) % 3, v = (axis + 2) % 3;  // (u, v, axis) right-handed
-    for (int sign : {-1, 1}) {
-      for (int i = 0; i < n[u]; ++i) {
-        for (int j = 0; j < n[v]; ++j) {
-          auto corner = [&](int di, int dj) {
-            ff::Vec3 p;
-            p[axis] = sign * h[axis];
-            p[u] = -h[u] + 2 * h[u] * (i + di) / n[u];
-            p[v] = -h[v] + 2 * h[v] * (j + dj) / n[v];
-            return vertex(p);
-          };
-          const int a = corner(0, 0), b = corner(1, 0), c = corner(1, 1), d = corner(0, 1);
-          // counter-clockwise seen from outside: u × v = +axis
-          const int tri[2][6] = {{a, b, c, a, c, d}, {a, c, b, a, d, c}};
-          for (int t : tri[sign > 0 ? 0 : 1]) faces.push_back(t);
-        }
-      }
-    }
-  }
-  return SimTK::ContactGeometry::TriangleMesh(verts, faces);
-}
-
-// Per-role friction values whose pairwise harmonic means are the scenario's pair coefficients:
-// with x = 1/μ, x_finger + x_object = 2/μ_fo, x_object + x_fixture = 2/μ_ox, x_finger +
-// x_fixture = 2/μ_other. The gripper base takes the finger's value.
-struct RoleFriction {
-  double finger, object, fixture;
-};
-RoleFriction solve_friction(const ff::ContactMaterial& m) {
-  const double a = 2 / m.mu_finger_object, b = 2 / m.mu_object_fixture, c = 2 / m.mu_other;
-  const double x_object = (a + b - c) / 2, x_finger = a - x_object, x_fixture = b - x_object;
-  if (x_object <= 0 || x_finger <= 0 || x_fixture <= 0)
-    throw std::invalid_argument("material: the friction coefficients finger–object " + std::to_string(m.mu_finger_object) +
-                                ", object–fixture " + std::to_string(m.mu_object_fixture) + ", other " +
-                                std::to_string(m.mu_other) +
-                                " cannot be met by Simbody's per-surface coefficients (harmonic-mean combination)");
-  return {1 / x_finger, 1 / x_object, 1 / x_fixture};
-}
-
 class SimbodyWorld;
 
 // The finger motors and the rack, as generalized forces on the two slider joints.
@@ -166,31 +106,25 @@ class FingerDrive : public SimTK::Force::Custom::Implementation {
   const SimbodyWorld* world_;
 };
 
+// Core's contacts as forces on the bodies, evaluated at every state the integrator visits.
+class ContactForces : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit ContactForces(const SimbodyWorld* w) : world_(w) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector&) const override;
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  const SimbodyWorld* world_;
+};
+
 class SimbodyWorld final : public ff::World {
  public:
-  SimbodyWorld(const ff::WorldDesc& d)
-      : desc_(d), set_(d.settings), matter_(system_), forces_(system_), tracker_(system_), contact_(system_, tracker_) {
+  SimbodyWorld(const ff::WorldDesc& d) : desc_(d), set_(d.settings), matter_(system_), forces_(system_) {
     system_.setUpDirection(SimTK::ZAxis);
     SimTK::Force::UniformGravity(forces_, matter_, to_simtk(d.gravity_W));
-    contact_.setTransitionVelocity(set_.transition_velocity);
-    const RoleFriction mu = solve_friction(d.material);
-    const double dissipation = (1 - std::clamp(d.material.restitution, 0.0, 1.0)) / set_.impact_speed;
-    auto material = [&](double m) { return SimTK::ContactMaterial(set_.elastic_modulus, dissipation, m, m, 0); };
-    auto role_mu = [&](BodyRole r) {
-      if (r == BodyRole::Object) return mu.object;
-      if (r == BodyRole::Fixture) return mu.fixture;
-      return mu.finger;
-    };
-    // Cliques: a finger never touches the base it slides on; the two fingers may touch.
-    clique_left_ = SimTK::ContactSurface::createNewContactClique();
-    clique_right_ = SimTK::ContactSurface::createNewContactClique();
-    if (d.ground_plane) {
-      // Simbody's half-space is x > 0 of its frame: turn x to −z so it fills z < ground_z
-      matter_.Ground().updBody().addContactSurface(
-          SimTK::Transform(SimTK::Rotation(SimTK::Pi / 2, SimTK::YAxis), SimTK::Vec3(0, 0, d.ground_z_m)),
-          SimTK::ContactSurface(SimTK::ContactGeometry::HalfSpace(), material(mu.fixture)));
-      surfaces_.push_back({-1, -1});
-    }
+    dissipation_ = (1 - std::clamp(d.material.restitution, 0.0, 1.0)) / set_.impact_speed;
+    if (d.contact_model) query_ = d.contact_model->make_query();
     mobods_.resize(d.bodies.size());
     for (std::size_t i = 0; i < d.bodies.size(); ++i) {
       const ff::BodyDesc& bd = d.bodies[i];
@@ -206,10 +140,11 @@ class SimbodyWorld final : public ff::World {
       } else {
         mobods_[i] = SimTK::GroundIndex;
       }
-      add_surfaces(id, bd, material(role_mu(bd.role)));
     }
-    if (d.base >= 0) add_fingers(material(mu.finger));
+    if (d.base >= 0) add_fingers();
     if (d.base >= 0) drive_ = SimTK::Force::Custom(forces_, new FingerDrive(this));
+    if (query_) contact_force_ = SimTK::Force::Custom(forces_, new ContactForces(this));
+    X_WB_.resize(d.bodies.size(), Pose::Identity());
 
     system_.realizeTopology();
     state_ = system_.getDefaultState();
@@ -224,8 +159,8 @@ class SimbodyWorld final : public ff::World {
 
   ~SimbodyWorld() override {
     if (std::getenv("FF_SIMBODY_STATS"))
-      std::fprintf(stderr, "simbody: %d steps taken, %d attempted, %d realizations, %zu surfaces\n", integ_->getNumStepsTaken(),
-                   integ_->getNumStepsAttempted(), integ_->getNumRealizations(), surfaces_.size());
+      std::fprintf(stderr, "simbody: %d steps taken, %d attempted, %d realizations, %zu contact samples\n", integ_->getNumStepsTaken(),
+                   integ_->getNumStepsAttempted(), integ_->getNumRealizations(), points_.size());
   }
   void set_base_velocity(const ff::Vec3& v, const ff::Vec3& w) override {
     if (desc_.base < 0 || (v == base_v_ && w == base_w_)) return;
@@ -316,24 +251,8 @@ class SimbodyWorld final : public ff::World {
     return SimTK::Body::Rigid(SimTK::MassProperties(m, c, I_cm.shiftFromMassCenter(c, m)));
   }
 
-  void add_surfaces(int id, const ff::BodyDesc& bd, const SimTK::ContactMaterial& mat) {
-    if (!bd.geometry) return;
-    SimTK::Body& body = mobods_[id] == SimTK::GroundIndex ? matter_.Ground().updBody() : mobod(id).updBody();
-    // static bodies hang on Ground, so their parts sit at their world pose
-    const Pose X_GB = mobods_[id] == SimTK::GroundIndex ? bd.X_WB : Pose::Identity();
-    for (std::size_t k = 0; k < bd.geometry->boxes.size(); ++k) {
-      const ff::BoxPart& part = bd.geometry->boxes[k];
-      SimTK::ContactSurface surf(box_mesh(part.half_extents_m, set_.mesh_cell, set_.max_cells), mat, set_.layer_thickness);
-      if (bd.role == BodyRole::GripperBase) surf.joinClique(clique_left_).joinClique(clique_right_);
-      if (bd.role == BodyRole::FingerLeft) surf.joinClique(clique_left_);
-      if (bd.role == BodyRole::FingerRight) surf.joinClique(clique_right_);
-      body.addContactSurface(to_simtk(X_GB * part.X_BP), surf);
-      surfaces_.push_back({id, static_cast<int>(k)});
-    }
-  }
-
   // Each finger on a slider whose axis (x of the joint frames) is its closing direction.
-  void add_fingers(const SimTK::ContactMaterial& mat) {
+  void add_fingers() {
     const Pose X_WG = desc_.bodies[desc_.base].X_WB;
     const ff::Vec3 axis_G = desc_.closing_axis_B.normalized();
     for (int side = 0; side < 2; ++side) {
@@ -347,7 +266,6 @@ class SimbodyWorld final : public ff::World {
       mobods_[id] = s.getMobilizedBodyIndex();
       slider_[side] = s.getMobilizedBodyIndex();
       SimTK::Force::MobilityLinearStop(forces_, s, SimTK::MobilizerQIndex(0), set_.stop_stiffness, 0.5, 0.0, desc_.travel_m);
-      add_surfaces(id, bd, mat);
     }
   }
 
@@ -373,90 +291,105 @@ class SimbodyWorld final : public ff::World {
   SimTK::MobilizedBody& mobod(int id) { return matter_.updMobilizedBody(mobods_[id]); }
   const SimTK::MobilizedBody& slider(int side) const { return matter_.getMobilizedBody(slider_[side]); }
 
-  // The contact patch of each touching pair of box parts, as Simbody's elastic foundation
-  // resolves it (one element per mesh face inside the other part), reduced to at most
-  // kPointsPerPatch points spread over it (contact_reduction.hpp); every element's force goes
-  // to its nearest chosen point, so the patch's resultant force and, to within the point
-  // spacing, its moment are kept. A flat finger on a flat face reports the corners of its
-  // patch, as the box engines' manifolds do.
-  static constexpr std::size_t kPointsPerPatch = 8;
-  void read_contacts(const SimTK::State& s) {
-    contacts_.clear();
-    const SimTK::ContactSnapshot& snap = tracker_.getActiveContacts(s);
-    const int n = contact_.getNumContactForces(s);
-    for (int i = 0; i < n; ++i) {
-      const SimTK::ContactForce& f = contact_.getContactForce(s, i);
-      const SimTK::Contact& c = snap.getContactById(f.getContactId());
-      const Surface sa = surfaces_[c.getSurface1()], sb = surfaces_[c.getSurface2()];
-      contact_.calcContactPatchDetailsById(s, f.getContactId(), patch_);
-      const int m = patch_.getNumDetails();
-      if (m == 0) continue;
-      auto detail = [&](std::size_t k) -> const SimTK::ContactDetail& { return patch_.getContactDetail(static_cast<int>(k)); };
-      ff::pick_spread_points(
-          static_cast<std::size_t>(m), kPointsPerPatch, [&](std::size_t k) { return detail(k).getDeformation(); },
-          [&](std::size_t a, std::size_t b) { return (detail(a).getContactPoint() - detail(b).getContactPoint()).normSqr(); },
-          dist_, chosen_);
-      const std::size_t first = contacts_.size();
-      weight_.assign(chosen_.size(), 0.0);
-      for (std::size_t j = 0; j < chosen_.size(); ++j) {
-        ff::Contact out;
-        out.body_a = sa.body;
-        out.body_b = sb.body;
-        contacts_.push_back(out);
+  // The bodies' poses and velocities in a state, for the contact query (static bodies at rest
+  // at their given pose).
+  void body_motion(const SimTK::State& s) const {
+    V_WB_.resize(desc_.bodies.size());
+    for (std::size_t i = 0; i < desc_.bodies.size(); ++i) {
+      if (mobods_[i] == SimTK::GroundIndex) {
+        X_WB_[i] = desc_.bodies[i].X_WB;
+        V_WB_[i] = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
+        continue;
       }
-      for (int k = 0; k < m; ++k) {
-        const SimTK::ContactDetail& d = patch_.getContactDetail(k);
-        std::size_t near = 0;
-        for (std::size_t j = 1; j < chosen_.size(); ++j) {
-          const auto pj = detail(chosen_[j]).getContactPoint();
-          const auto pn = detail(chosen_[near]).getContactPoint();
-          if ((d.getContactPoint() - pj).normSqr() < (d.getContactPoint() - pn).normSqr()) near = j;
-        }
-        ff::Contact& out = contacts_[first + near];
-        const ff::Vec3 f_a = -from_simtk(d.getForceOnSurface2());
-        const ff::Vec3 n_el = from_simtk(d.getContactNormal());
-        const double w = std::abs(f_a.dot(n_el)) + 1e-12;
-        out.f_a_W += f_a;
-        out.p_W += w * from_simtk(d.getContactPoint());
-        out.n_W = weight_[near] == 0 ? ff::Vec3(w * n_el) : ff::Vec3(out.n_W + w * n_el);
-        weight_[near] += w;
-        out.depth_m = std::max(out.depth_m, d.getDeformation());
-      }
-      for (std::size_t j = 0; j < chosen_.size(); ++j) {
-        ff::Contact& out = contacts_[first + j];
-        out.p_W /= weight_[j];
-        out.n_W.normalize();
-        if (out.n_W.dot(out.f_a_W) < 0) out.n_W = -out.n_W;  // into a from b: the way b pushes a
+      const SimTK::MobilizedBody& b = mobod(static_cast<int>(i));
+      X_WB_[i] = from_simtk(b.getBodyTransform(s));
+      V_WB_[i] = b.getBodyVelocity(s);
+    }
+  }
+  ff::Vec3 point_velocity(int id, const ff::Vec3& p_W) const {
+    if (id < 0) return ff::Vec3::Zero();
+    const ff::Vec3 w = from_simtk(V_WB_[id][0]), v = from_simtk(V_WB_[id][1]);
+    return v + w.cross(p_W - X_WB_[id].translation());
+  }
+  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
+  // The force on body a at one contact sample (module comment: elastic foundation,
+  // Hunt–Crossley damping, regularized Coulomb friction).
+  ff::Vec3 sample_force(const ff::ContactPoint& p) const {
+    const ff::Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
+    const double vn = v.dot(p.n_W);  // > 0: separating
+    const double fn =
+        std::max(0.0, set_.elastic_modulus / set_.layer_thickness * p.area_m2 * p.depth_m * (1 - 1.5 * dissipation_ * vn));
+    const ff::Vec3 vt = v - vn * p.n_W;
+    const double speed = vt.norm();
+    ff::Vec3 f = fn * p.n_W;
+    if (speed > 0)
+      f -= desc_.material.mu(role(p.body_a), role(p.body_b)) * fn * std::min(1.0, speed / set_.transition_velocity) * vt / speed;
+    return f;
+  }
+
+ public:
+  // for ContactForces
+  void apply_contacts(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces) const {
+    body_motion(s);
+    query_->find(X_WB_, true, points_);
+    for (const ff::ContactPoint& p : points_) {
+      const ff::Vec3 f = sample_force(p);
+      for (int side = 0; side < 2; ++side) {
+        const int id = side == 0 ? p.body_a : p.body_b;
+        if (id < 0 || mobods_[id] == SimTK::GroundIndex) continue;
+        const ff::Vec3 station = X_WB_[id].inverse() * p.p_W;
+        mobod(id).applyForceToBodyPoint(s, to_simtk(station), to_simtk(ff::Vec3(side == 0 ? f : ff::Vec3(-f))), body_forces);
       }
     }
   }
 
-  struct Surface {
-    int body, part;  // body id (−1: the ground plane) and box part index
-  };
+ private:
+  // The contacts of the state just reached, for reports: the same points and forces as the
+  // force element applies.
+  void read_contacts(const SimTK::State& s) {
+    contacts_.clear();
+    if (!query_) return;
+    body_motion(s);
+    query_->find(X_WB_, true, points_);
+    for (const ff::ContactPoint& p : points_) {
+      ff::Contact c;
+      c.body_a = p.body_a;
+      c.body_b = p.body_b;
+      c.p_W = p.p_W;
+      c.n_W = p.n_W;
+      c.depth_m = p.depth_m;
+      c.f_a_W = sample_force(p);
+      contacts_.push_back(c);
+    }
+  }
 
   ff::WorldDesc desc_;
   Settings set_;
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
-  SimTK::ContactTrackerSubsystem tracker_;
-  SimTK::CompliantContactSubsystem contact_;
-  SimTK::Force::Custom drive_;
+  SimTK::Force::Custom drive_, contact_force_;
   SimTK::Motion::Steady base_motion_;
-  SimTK::ContactCliqueId clique_left_, clique_right_;
   std::vector<SimTK::MobilizedBodyIndex> mobods_;
   SimTK::MobilizedBodyIndex slider_[2];
-  std::vector<Surface> surfaces_;  // by ContactSurfaceIndex (the order surfaces were added)
   SimTK::State state_;
   std::unique_ptr<SimTK::Integrator> integ_;
   ff::Vec3 base_v_ = ff::Vec3::Zero(), base_w_ = ff::Vec3::Zero();
   double motor_speed_ = 0, motor_force_ = 0;
   std::vector<ff::Contact> contacts_;
-  SimTK::ContactPatch patch_;
-  std::vector<std::size_t> chosen_;  // scratch of read_contacts, kept so that a step allocates nothing
-  std::vector<double> dist_, weight_;
+  double dissipation_ = 0;  // Hunt–Crossley c, s/m
+  std::unique_ptr<ff::ContactQuery> query_;
+  // scratch of the contact evaluation (the integrator calls it through const force elements)
+  mutable std::vector<Pose> X_WB_;
+  mutable std::vector<SimTK::SpatialVec> V_WB_;
+  mutable std::vector<ff::ContactPoint> points_;
+
 };
+
+void ContactForces::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                              SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const {
+  world_->apply_contacts(s, body_forces);
+}
 
 void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                             SimTK::Vector& mobility_forces) const {
@@ -466,7 +399,7 @@ void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spatial
 class SimbodyEngine final : public ff::Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
-  std::string narrow_phase() const override { return "simbody elastic foundation (box parts as triangle meshes)"; }
+  std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, regularized friction)"; }
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override {
     Settings check(d.settings);  // throws std::invalid_argument naming a bad setting
     (void)check;
@@ -478,11 +411,11 @@ class SimbodyEngine final : public ff::Engine {
   }
 };
 
-const char* const kCaps[] = {"box-parts", "compliant-contact", "regularized-friction", "kinematic-base", "coupled-fingers",
+const char* const kCaps[] = {"core-contacts", "compliant-contact", "regularized-friction", "kinematic-base", "coupled-fingers",
                              "contact-forces", nullptr};
 
 }  // namespace
 
 FINGERFORGE_PLUGIN(FF_PLUGIN_ENGINE, "simbody", "0.1.0",
-                   "Simbody 3.7: compliant elastic-foundation contact on box-part meshes, error-controlled integration",
+                   "Simbody 3.7: compliant force on core contacts, error-controlled integration",
                    SimbodyEngine, kCaps)

@@ -8,7 +8,6 @@ object:
   mass_g: 50
   # lying along world y with the U open upwards; profile centre at world z = 15
   pose: {xyz_mm: [-15, 50, 0], rpy_deg: [90, 0, 0]}
-  collision_cell_mm: 0.5
 fixture:
   mesh: cradle.scad
 material:

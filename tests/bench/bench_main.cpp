@@ -203,7 +203,7 @@ class RecordingEngine final : public Engine {
  public:
   explicit RecordingEngine(const Engine& e) : e_(e) {}
   std::map<std::string, std::string> default_settings() const override { return e_.default_settings(); }
-  std::string narrow_phase() const override { return e_.narrow_phase(); }
+  std::string contact_handling() const override { return e_.contact_handling(); }
   std::unique_ptr<World> build(const WorldDesc& d) const override {
     recordings.push_back({d, {}});
     return std::make_unique<RecordingWorld>(e_.build(d), recordings.back());

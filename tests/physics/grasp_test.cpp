@@ -144,7 +144,6 @@ TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {
   // TCP in the middle of the left wall (x = −13.5 mm), 15 mm up, closing along x
   s.X_OT_nominal = make_pose(Vec3(-0.0135, 0, 0.017), Vec3(std::numbers::pi, 0, 0));
   const GraspSimulator sim = simulator(s);
-  EXPECT_GT(sim.model().object_geometry->boxes.size(), 2u);
   const GraspRecord r = sim.run(s.X_OT_nominal);
   EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
   const GraspRecord off = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, 0.004, 0), Vec3::Zero()));
@@ -165,7 +164,6 @@ TEST_P(EngineGrasp, VGrooveFingersHoldThePegInTheGroove) {
   vv.left = vv.right = v;
   vv.description = "v-groove";
   const GraspSimulator sim = simulator(s, vv);
-  EXPECT_GT(sim.model().left_geometry->boxes.size(), 4u);
   EXPECT_EQ(sim.nominal_record().outcome, Outcome::Success) << sim.nominal_record().reason;
   for (double dy : {-0.003, 0.003}) {
     SCOPED_TRACE(dy);

@@ -6,8 +6,8 @@
 #include <map>
 #include <numbers>
 
-#include "fingerforge/collision.hpp"
 #include "fingerforge/engine_api.hpp"
+#include "fingerforge/field_contacts.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;
@@ -31,10 +31,8 @@ class EnginePhysics : public ::testing::TestWithParam<std::string> {
   PluginPtr<Engine> engine_{nullptr, nullptr};
 };
 
-std::shared_ptr<const CollisionGeometry> box(const Vec3& half, const Pose& X = Pose::Identity()) {
-  auto gm = std::make_shared<CollisionGeometry>();
-  gm->boxes.push_back({X, half});
-  return gm;
+std::shared_ptr<const SolidField> box_field(const Vec3& half, const Pose& X = Pose::Identity(), FieldSettings f = {}) {
+  return cached_solid_field(make_box_mesh(half, X), f);
 }
 
 BodyDesc cube_body(double side, double mass, const Pose& X_WB) {
@@ -44,7 +42,6 @@ BodyDesc cube_body(double side, double mass, const Pose& X_WB) {
   b.mass_kg = mass;
   b.I_Bcm = Mat3::Identity() * mass * side * side / 6;
   b.X_WB = X_WB;
-  b.geometry = box(Vec3::Constant(side / 2));
   return b;
 }
 
@@ -60,12 +57,18 @@ WorldDesc incline(double theta, double mu) {
   slab.role = BodyRole::Fixture;
   slab.dynamic = false;
   slab.X_WB.linear() = R;
-  slab.geometry = box(Vec3(0.5, 0.1, 0.01), make_pose(Vec3(0, 0, -0.01), Vec3::Zero()));
   d.bodies.push_back(slab);
   Pose X = Pose::Identity();
   X.linear() = R;
-  X.translation() = R * Vec3(0.2, 0, 0.015);
+  X.translation() = R * Vec3(0.05, 0, 0.015);
   d.bodies.push_back(cube_body(0.03, 0.05, X));
+  // a plane's distance field is linear: a 1 mm voxel reproduces it exactly and keeps the
+  // 0.6 m slab small
+  FieldSettings coarse;
+  coarse.voxel_m = 0.001;
+  coarse.sample_spacing_m = 0.002;
+  d.contact_model = contact_model_for(d, {box_field(Vec3(0.3, 0.03, 0.005), make_pose(Vec3(0.25, 0, -0.005), Vec3::Zero()), coarse),
+                                          box_field(Vec3::Constant(0.015))});
   return d;
 }
 
@@ -157,9 +160,9 @@ TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
   none.name = "fixture";
   none.role = BodyRole::Fixture;
   none.dynamic = false;
-  none.geometry = std::make_shared<CollisionGeometry>();
   d.bodies.push_back(none);
   d.bodies.push_back(cube_body(0.03, 0.05, make_pose(Vec3(0, 0, 1), Vec3::Zero())));
+  d.contact_model = contact_model_for(d, {nullptr, box_field(Vec3::Constant(0.015))});
   auto w = engine_->build(d);
   const int n = 500;
   for (int i = 0; i < n; ++i) w->step();

@@ -53,7 +53,7 @@ class FaultWorld final : public ff::World {
 class FaultEngine final : public ff::Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return {}; }
-  std::string narrow_phase() const override { return "none (fault injection)"; }
+  std::string contact_handling() const override { return "none (fault injection)"; }
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override { return std::make_unique<FaultWorld>(d); }
 };
 

@@ -1,6 +1,9 @@
 // The physics-engine interface (C++17; engine plugins implement it). An engine builds a World
-// from an engine-neutral description and steps it; it reports poses, joint positions and
-// contacts. It never decides whether a grasp succeeded: core's GraspProtocol does that.
+// from an engine-neutral description — bodies, the gripper's joints and drives, and core's
+// contact model — and steps it; it reports poses, joint positions and the contacts with the
+// forces it applied. It has no collision code of its own: every contact comes from core's
+// ContactQuery (contact_api.hpp), so engines differ only in their dynamics. It never decides
+// whether a grasp succeeded: core's GraspProtocol does that.
 //
 // Units SI. Frames: W world (z up), B a body's frame. Gravity along −z_W.
 #pragma once
@@ -9,33 +12,10 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/contact_api.hpp"
 #include "fingerforge/pose.hpp"
 
 namespace ff {
-
-/// A convex collision part: an oriented box in its body's frame. Core decomposes every solid
-/// into such parts (see collision.hpp), so each engine receives the same contact geometry.
-struct BoxPart {
-  Pose X_BP = Pose::Identity();
-  Vec3 half_extents_m = Vec3::Zero();
-};
-
-/// The true surface normal of a decomposed solid near a point (body frame). Box parts make a
-/// staircase of slanted and curved surfaces; an engine that takes its contact normals from
-/// here instead of from the box faces lets objects slide along slopes as on the real surface
-/// (box steps would otherwise catch on each other and block every guiding cut-out).
-class SurfaceNormals {
- public:
-  virtual ~SurfaceNormals() = default;
-  /// Outward unit normal of the surface nearest to p_B if it lies within max_dist_m; else false.
-  virtual bool normal_at(const Vec3& p_B, double max_dist_m, Vec3& n_B) const = 0;
-};
-
-struct CollisionGeometry {
-  std::vector<BoxPart> boxes;
-  double cell_m = 0;  ///< resolution of the decomposition (0: exact)
-  std::shared_ptr<const SurfaceNormals> normals;  ///< null: the boxes are the exact surface
-};
 
 enum class BodyRole { Fixture, Object, GripperBase, FingerLeft, FingerRight };
 const char* to_string(BodyRole r);
@@ -48,7 +28,6 @@ struct BodyDesc {
   Vec3 p_BBcm = Vec3::Zero();  ///< centre of mass in the body frame
   Mat3 I_Bcm = Mat3::Identity();  ///< inertia about the centre of mass, body axes
   Pose X_WB = Pose::Identity();  ///< initial pose
-  std::shared_ptr<const CollisionGeometry> geometry;
 };
 
 /// Coulomb friction per pair of roles; restitution for all.
@@ -65,8 +44,9 @@ struct WorldDesc {
   double time_step_s = 0.001;
   Vec3 gravity_W = Vec3(0, 0, -9.81);
   ContactMaterial material;
-  bool ground_plane = false;  ///< a static plane z = ground_z_m
-  double ground_z_m = 0;
+  /// Core's contact geometry of these bodies (null: nothing touches); each world makes its own
+  /// ContactQuery from it.
+  std::shared_ptr<const ContactModel> contact_model;
   /// The gripper: a kinematic base and two fingers on prismatic joints along closing_axis_B
   /// (the left finger closes along +axis, the right along −axis), joint q ∈ [0, travel_m]
   /// measured from open, coupled so that q_left = q_right (one closing degree of freedom).
@@ -116,8 +96,8 @@ class Engine {
   virtual ~Engine() = default;
   /// Settings this engine understands, with their defaults, for validation and docs.
   virtual std::map<std::string, std::string> default_settings() const = 0;
-  /// Which narrow phase produced the contacts, for reports.
-  virtual std::string narrow_phase() const = 0;
+  /// How this engine turns core's contact points into forces, for reports.
+  virtual std::string contact_handling() const = 0;
   /// Builds a world; throws std::invalid_argument for an unknown or malformed setting.
   virtual std::unique_ptr<World> build(const WorldDesc& desc) const = 0;
 };

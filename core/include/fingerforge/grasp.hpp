@@ -14,6 +14,7 @@
 #include "fingerforge/fingers.hpp"
 #include "fingerforge/mesh.hpp"
 #include "fingerforge/scenario.hpp"
+#include "fingerforge/solid_field.hpp"
 
 namespace ff {
 
@@ -55,18 +56,22 @@ struct TrajectoryFrame {
 };
 using FrameSink = std::function<void(const TrajectoryFrame&)>;
 
-/// The scenario compiled once with a finger pair: meshes, mass properties, collision parts.
+/// The scenario compiled once with a finger pair: meshes, mass properties, contact fields.
 struct GraspModel {
   Scenario scenario;
   TriMesh object;
   MassProperties object_mass;
-  std::shared_ptr<const CollisionGeometry> object_geometry, fixture_geometry;
+  std::shared_ptr<const SolidField> object_field, fixture_field;  ///< fixture: null on the ground plane
   FingerPair fingers;
-  std::shared_ptr<const CollisionGeometry> left_geometry, right_geometry, base_geometry;
+  TriMesh base_mesh;  ///< the gripper body, in its own frame
+  std::shared_ptr<const SolidField> left_field, right_field, base_field;
   double finger_reach_m = 0;  ///< longest finger: mount plane to tips
   /// TCP to the left/right finger frames when open, and to the base frame.
   Pose X_TFl_open, X_TFr_open, X_TG;
 };
+
+/// The field settings of a scenario's contact section.
+FieldSettings field_settings(const ContactSpec& c);
 
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh = nullptr);
 

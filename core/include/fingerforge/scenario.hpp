@@ -35,13 +35,19 @@ struct ObjectSpec {
   std::filesystem::path mesh;  ///< .stl, .obj or .scad (rendered through openscad)
   double mass_kg = 0.05;
   Pose X_WO = Pose::Identity();  ///< object on its fixture, before settling
-  double collision_cell_m = 0.0005;  ///< voxel size of the convex-part decomposition
 };
 
 struct FixtureSpec {
   std::optional<std::filesystem::path> mesh;  ///< none: the object rests on the ground plane
   Pose X_WF = Pose::Identity();
-  double collision_cell_m = 0.001;
+};
+
+/// Contact geometry (solid_field.hpp): the same for every solid of the scenario.
+struct ContactSpec {
+  double voxel_m = 0.0002;          ///< distance-field resolution
+  double sample_spacing_m = 0.001;  ///< surface samples at most this far apart
+  double interior_band_m = 0.002;   ///< depth inside a solid that its field resolves
+  int points_per_pair = 8;          ///< manifold points per touching pair (constraint engines)
 };
 
 struct MaterialSpec {
@@ -149,6 +155,7 @@ struct Scenario {
   ObjectSpec object;
   FixtureSpec fixture;
   MaterialSpec material;
+  ContactSpec contact;
   GripperSpec gripper;
   FingersSpec fingers;
   Pose X_OT_nominal = Pose::Identity();  ///< the nominal grasp: TCP pose in the object frame

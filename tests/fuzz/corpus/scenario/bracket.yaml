@@ -8,7 +8,6 @@ object:
   mass_g: 50
   # the part sits in the fixture's 2 mm pocket, centred on the world origin
   pose: {xyz_mm: [-17.5, -15, -2]}
-  collision_cell_mm: 0.5
 fixture:
   mesh: fixture.scad
 material:

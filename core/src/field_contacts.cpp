@@ -1,0 +1,224 @@
+// Contacts from distance fields, for every engine (field_contacts.hpp). Per pair of bodies a
+// and b: the samples of a inside b's field and of b inside a's field. Both surfaces are
+// sampled because either can carry the feature that matters: a's edge pressed into b's face is
+// found among a's samples, b's edge into a's face among b's.
+#include "fingerforge/field_contacts.hpp"
+
+#include <algorithm>
+#include <optional>
+
+#include "fingerforge/contact_reduction.hpp"
+
+namespace ff {
+namespace {
+
+bool is_finger(BodyRole r) { return r == BodyRole::FingerLeft || r == BodyRole::FingerRight; }
+
+struct Candidate {
+  Vec3 sample_W;  // the sample, on its own surface
+  Vec3 p_F;       // the sample in the frame of the field it is inside
+  double depth;
+  double area;
+  int side;  // 0: a sample of a in b's field, 1: of b in a's, 2: of a below the ground plane
+  int sample;
+  bool field_normal;  // the normal is the field's gradient, else the sample's own face's
+};
+
+// Which of two normals a sample of one solid inside another's field takes (both turned to
+// point from the field's solid towards the sample's). Where they agree (within 3°) the
+// field's gradient, which turns smoothly over slopes and curves. Where they do not, one of the
+// solids has an edge there, and the contact's normal is the other solid's face:
+// - the sample lies near an edge of its own solid (a tilted part's corner pressed into a
+//   finger face): the field's gradient is that face's normal;
+// - otherwise the sample's own face is flat there and it is the field's solid that has an edge
+//   nearby (a finger face under the rim of a thin wall, a slab under the leading edge of a
+//   sliding part): the gradient points to the edge's side face, and as a contact it would push
+//   sideways and stop the part; the sample's own face normal is the contact's.
+// Beyond the fine band (|∇φ| ≈ 0: a deep penetration) the sample's own normal is all there is.
+constexpr double kAgree = 0.99863;  // cos 3°
+bool use_field_normal(const SurfaceSample& smp, const Mat3& R_FS, const Vec3& g_F) {
+  const double len = g_F.norm();
+  if (len < 0.5) return false;
+  if (-(R_FS * smp.n_B).dot(g_F) >= kAgree * len) return true;
+  return smp.near_edge;
+}
+
+class FieldContactModel;
+
+class FieldContactQuery final : public ContactQuery {
+ public:
+  explicit FieldContactQuery(const FieldContactModel& m);
+  void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) override;
+
+ private:
+  void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB);
+  void collect_ground(int body, const Pose& X_WB);
+  void emit(int a, int b, const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out);
+
+  const FieldContactModel& model_;
+  std::vector<std::optional<SolidField::Probe>> probes_;
+  std::vector<Candidate> cand_;
+  std::vector<int> stack_;
+  std::vector<double> dist_;
+  std::vector<std::size_t> picked_;
+};
+
+class FieldContactModel final : public ContactModel {
+ public:
+  FieldContactModel(std::vector<ContactBody> b, bool ground, double ground_z, int k)
+      : bodies(std::move(b)), ground_plane(ground), ground_z_m(ground_z), points_per_pair(std::max(1, k)) {
+    for (int i = 0; i < static_cast<int>(bodies.size()); ++i)
+      for (int j = i + 1; j < static_cast<int>(bodies.size()); ++j) {
+        const ContactBody &a = bodies[i], &c = bodies[j];
+        if (!a.field || !c.field || (!a.moving && !c.moving)) continue;
+        if ((is_finger(a.role) && c.role == BodyRole::GripperBase) || (is_finger(c.role) && a.role == BodyRole::GripperBase))
+          continue;
+        pairs.emplace_back(i, j);
+      }
+  }
+  std::unique_ptr<ContactQuery> make_query() const override { return std::make_unique<FieldContactQuery>(*this); }
+
+  std::vector<ContactBody> bodies;
+  std::vector<std::pair<int, int>> pairs;
+  bool ground_plane;
+  double ground_z_m;
+  int points_per_pair;
+};
+
+FieldContactQuery::FieldContactQuery(const FieldContactModel& m) : model_(m) {
+  probes_.resize(m.bodies.size());
+  for (std::size_t i = 0; i < m.bodies.size(); ++i)
+    if (m.bodies[i].field) probes_[i].emplace(*m.bodies[i].field);
+}
+
+void FieldContactQuery::find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) {
+  out.clear();
+  if (model_.ground_plane)
+    for (int j = 0; j < static_cast<int>(model_.bodies.size()); ++j) {
+      if (!model_.bodies[j].field || !model_.bodies[j].moving) continue;
+      cand_.clear();
+      collect_ground(j, X_WB[j]);
+      emit(j, -1, X_WB, manifold, out);
+    }
+  for (const auto& [a, b] : model_.pairs) {
+    cand_.clear();
+    collect(a, b, 0, X_WB);
+    collect(b, a, 1, X_WB);
+    emit(a, b, X_WB, manifold, out);
+  }
+}
+
+// The samples of body s inside the field of body f: the tree's nodes whose sphere cannot
+// reach f's field (by its coarse lower bound) are skipped with everything under them.
+void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB) {
+  const SolidField& s = *model_.bodies[s_body].field;
+  const SolidField& f = *model_.bodies[f_body].field;
+  SolidField::Probe& probe = *probes_[f_body];
+  const Pose X_FS = X_WB[f_body].inverse() * X_WB[s_body];
+  // both fields sampled: each side's samples stand for half of the touching area
+  const double share = 0.5;
+  stack_.assign(1, 0);
+  while (!stack_.empty()) {
+    const SampleNode& n = s.nodes()[stack_.back()];
+    stack_.pop_back();
+    if (f.lower_bound(X_FS * n.centre_B) > n.radius_m) continue;
+    if (n.left >= 0) {
+      stack_.push_back(n.right);
+      stack_.push_back(n.left);
+      continue;
+    }
+    for (int i = n.begin; i < n.end; ++i) {
+      const SurfaceSample& smp = s.samples()[i];
+      const Vec3 p_F = X_FS * smp.p_B;
+      Vec3 g_F;
+      const double phi = probe.phi_gradient(p_F, g_F);
+      if (phi >= 0) continue;
+      cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, use_field_normal(smp, X_FS.linear(), g_F)});
+    }
+  }
+}
+
+void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {
+  const SolidField& s = *model_.bodies[body].field;
+  const double z0 = model_.ground_z_m;
+  stack_.assign(1, 0);
+  while (!stack_.empty()) {
+    const SampleNode& n = s.nodes()[stack_.back()];
+    stack_.pop_back();
+    if ((X_WB * n.centre_B).z() - n.radius_m > z0) continue;
+    if (n.left >= 0) {
+      stack_.push_back(n.right);
+      stack_.push_back(n.left);
+      continue;
+    }
+    for (int i = n.begin; i < n.end; ++i) {
+      const SurfaceSample& smp = s.samples()[i];
+      const Vec3 p_W = X_WB * smp.p_B;
+      if (p_W.z() < z0) cand_.push_back({p_W, p_W, z0 - p_W.z(), smp.area_m2, 2, i, false});
+    }
+  }
+}
+
+// Turns one pair's candidates into contact points; normals only for the points kept.
+void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) {
+  const std::size_t n = cand_.size();
+  if (n == 0) return;
+  const std::size_t k = static_cast<std::size_t>(model_.points_per_pair);
+  double total_area = 0;
+  for (const Candidate& c : cand_) total_area += c.area;
+  if (manifold && n > k) {
+    pick_spread_points(
+        n, k, [&](std::size_t i) { return cand_[i].depth; },
+        [&](std::size_t i, std::size_t j) { return (cand_[i].sample_W - cand_[j].sample_W).squaredNorm(); }, dist_, picked_);
+  } else {
+    picked_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) picked_[i] = i;
+  }
+  const double area_each = manifold ? total_area / static_cast<double>(picked_.size()) : 0;
+  for (std::size_t idx : picked_) {
+    const Candidate& c = cand_[idx];
+    ContactPoint cp;
+    cp.body_a = a;
+    cp.body_b = b;
+    cp.depth_m = c.depth;
+    cp.area_m2 = manifold ? area_each : c.area;
+    if (c.side == 2) {
+      cp.n_W = Vec3::UnitZ();
+    } else {
+      // the penetrated field's gradient points out of it, towards the sample's own body
+      const int s_body = c.side == 0 ? a : b, f_body = c.side == 0 ? b : a;
+      const SurfaceSample& smp = model_.bodies[s_body].field->samples()[c.sample];
+      Vec3 dir = -(X_WB[s_body].linear() * smp.n_B);
+      if (c.field_normal) {
+        // the smooth gradient, held to the same test as the cell's (it reaches one voxel
+        // further, and near an edge of the field's solid it can turn where the cell's did not)
+        const Vec3 g = X_WB[f_body].linear() * probes_[f_body]->gradient(c.p_F);
+        const double len = g.norm();
+        if (len > 0.5 && (smp.near_edge || g.dot(dir) >= kAgree * len)) dir = g / len;
+      }
+      cp.n_W = c.side == 0 ? dir : Vec3(-dir);
+    }
+    // the sample lies on its own surface; the other surface is `depth` away along the normal
+    const double towards_other = c.side == 1 ? -1.0 : 1.0;
+    cp.p_W = c.sample_W + towards_other * 0.5 * c.depth * cp.n_W;
+    out.push_back(cp);
+  }
+}
+
+}  // namespace
+
+std::shared_ptr<const ContactModel> make_field_contact_model(std::vector<ContactBody> bodies, bool ground_plane,
+                                                             double ground_z_m, int points_per_pair) {
+  return std::make_shared<FieldContactModel>(std::move(bodies), ground_plane, ground_z_m, points_per_pair);
+}
+
+std::shared_ptr<const ContactModel> contact_model_for(const WorldDesc& desc, const std::vector<std::shared_ptr<const SolidField>>& fields,
+                                                      bool ground_plane, double ground_z_m, int points_per_pair) {
+  std::vector<ContactBody> bodies;
+  for (std::size_t i = 0; i < desc.bodies.size(); ++i)
+    bodies.push_back({i < fields.size() ? fields[i] : nullptr, desc.bodies[i].role,
+                      desc.bodies[i].dynamic || desc.bodies[i].role == BodyRole::GripperBase});
+  return make_field_contact_model(std::move(bodies), ground_plane, ground_z_m, points_per_pair);
+}
+
+}  // namespace ff

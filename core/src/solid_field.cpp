@@ -1,0 +1,347 @@
+// Signed distance fields and surface samples of solids (see solid_field.hpp). The only file
+// that includes OpenVDB: its headers are heavy, and nothing else needs its types.
+#include "fingerforge/solid_field.hpp"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Interpolation.h>
+#include <openvdb/tools/MeshToVolume.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <numeric>
+
+#include "fingerforge/error.hpp"
+
+namespace ff {
+
+struct SolidField::Grids {
+  openvdb::FloatGrid::Ptr fine;
+  double voxel = 0;
+};
+
+struct SolidField::Probe::Impl {
+  explicit Impl(const SolidField& f) : acc(f.grids_->fine->getConstAccessor()), inv_voxel(1.0 / f.grids_->voxel), voxel(f.grids_->voxel) {}
+  openvdb::FloatGrid::ConstAccessor acc;
+  double inv_voxel, voxel;
+  double sample(const Vec3& p) {
+    const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
+    return openvdb::tools::BoxSampler::sample(acc, ijk);
+  }
+  // The trilinear interpolant and its own gradient, from the 8 voxels of p's cell.
+  double sample_with_gradient(const Vec3& p, Vec3& g) {
+    const Vec3 q = p * inv_voxel;
+    const openvdb::Coord c(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z())));
+    const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
+    double v[2][2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) v[i][j][k] = acc.getValue(c.offsetBy(i, j, k));
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    double yz[2][2];  // interpolated along x, indexed by y, z
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) yz[a][b] = lerp(v[0][a][b], v[1][a][b], fx);
+    const double value = lerp(lerp(yz[0][0], yz[1][0], fy), lerp(yz[0][1], yz[1][1], fy), fz);
+    g.x() = lerp(lerp(v[1][0][0] - v[0][0][0], v[1][1][0] - v[0][1][0], fy), lerp(v[1][0][1] - v[0][0][1], v[1][1][1] - v[0][1][1], fy), fz);
+    g.y() = lerp(lerp(v[0][1][0] - v[0][0][0], v[1][1][0] - v[1][0][0], fx), lerp(v[0][1][1] - v[0][0][1], v[1][1][1] - v[1][0][1], fx), fz);
+    g.z() = lerp(lerp(v[0][0][1] - v[0][0][0], v[1][0][1] - v[1][0][0], fx), lerp(v[0][1][1] - v[0][1][0], v[1][1][1] - v[1][1][0], fx), fy);
+    g *= inv_voxel;
+    return value;
+  }
+};
+
+SolidField::Probe::Probe(const SolidField& f) : impl_(std::make_unique<Impl>(f)) {}
+SolidField::Probe::~Probe() = default;
+SolidField::Probe::Probe(Probe&&) noexcept = default;
+double SolidField::Probe::phi(const Vec3& p) { return impl_->sample(p); }
+double SolidField::Probe::phi_gradient(const Vec3& p, Vec3& g) { return impl_->sample_with_gradient(p, g); }
+Vec3 SolidField::Probe::gradient(const Vec3& p) {
+  const double h = impl_->voxel;
+  Vec3 g;
+  for (int a = 0; a < 3; ++a) {
+    Vec3 d = Vec3::Zero();
+    d[a] = h;
+    g[a] = (impl_->sample(p + d) - impl_->sample(p - d)) / (2 * h);
+  }
+  return g;
+}
+
+SolidField::~SolidField() = default;
+
+namespace {
+
+void init_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+openvdb::FloatGrid::Ptr level_set(const TriMesh& mesh, double voxel, double exterior_voxels, double interior_voxels) {
+  std::vector<openvdb::Vec3s> points;
+  points.reserve(mesh.vertices.size());
+  // OpenVDB takes the points in index space through the transform; it works in float, which at
+  // the size of a gripper's parts (< 1 m) keeps ~0.1 µm.
+  for (const Vec3& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<openvdb::Vec3I> tris;
+  tris.reserve(mesh.triangles.size());
+  for (const auto& t : mesh.triangles) tris.emplace_back(t[0], t[1], t[2]);
+  const std::vector<openvdb::Vec4I> quads;
+  const auto xform = openvdb::math::Transform::createLinearTransform(voxel);
+  return openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(*xform, points, tris, quads,
+                                                                         static_cast<float>(exterior_voxels),
+                                                                         static_cast<float>(interior_voxels));
+}
+
+// Points on each triangle on a square grid of the given spacing in the triangle's plane, aligned
+// with its longest edge, each standing for an equal share of its area (a triangle narrower than
+// the grid gets its centroid). Deterministic; the density is 1/spacing² on every face whatever
+// the triangulation, and a sample carries its face's normal.
+std::vector<SurfaceSample> surface_samples(const TriMesh& mesh, double spacing) {
+  std::vector<SurfaceSample> out;
+  std::vector<Vec3> pts;
+  for (const auto& t : mesh.triangles) {
+    Vec3 v[3] = {mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]};
+    const Vec3 cr = (v[1] - v[0]).cross(v[2] - v[0]);
+    const double area = 0.5 * cr.norm();
+    if (!(area > 0)) continue;
+    const Vec3 n = cr.normalized();
+    // rotate the corners so that v0 → v1 is the longest edge
+    int e = 0;
+    double longest = -1;
+    for (int i = 0; i < 3; ++i)
+      if ((v[(i + 1) % 3] - v[i]).norm() > longest) {
+        longest = (v[(i + 1) % 3] - v[i]).norm();
+        e = i;
+      }
+    const Vec3 a = v[e], b = v[(e + 1) % 3], c = v[(e + 2) % 3];
+    const Vec3 u = (b - a).normalized(), w = n.cross(u);  // w points from ab towards c
+    const double L = (b - a).norm(), H = (c - a).dot(w), cu = (c - a).dot(u);
+    pts.clear();
+    const int nu = std::max(1, static_cast<int>(std::ceil(L / spacing - 1e-9)));
+    const int nw = std::max(1, static_cast<int>(std::ceil(H / spacing - 1e-9)));
+    const double du = L / nu, dw = H / nw;
+    for (int j = 0; j < nw; ++j) {
+      const double y = (j + 0.5) * dw;
+      // the triangle's extent along u at height y: from a–c to b–c
+      const double x0 = cu * y / H, x1 = L + (cu - L) * y / H;
+      for (int i = 0; i < nu; ++i) {
+        const double x = (i + 0.5) * du;
+        if (x >= x0 && x <= x1) pts.push_back(a + x * u + y * w);
+      }
+    }
+    if (pts.empty()) pts.push_back((a + b + c) / 3);
+    const double share = area / static_cast<double>(pts.size());
+    for (const Vec3& p : pts) out.push_back({p, n, share});
+  }
+  return out;
+}
+
+// Marks the samples within `band` of a sharp edge: an edge whose two faces' normals differ by
+// more than 30°. Edges are bucketed on a grid of cell `band`, so each sample looks at the
+// edges of its 27 neighbouring cells only.
+void mark_edge_samples(const TriMesh& mesh, double band, std::vector<SurfaceSample>& samples) {
+  std::map<std::pair<int, int>, std::vector<Vec3>> faces;  // undirected edge → its faces' normals
+  for (const auto& t : mesh.triangles) {
+    const Vec3 cr = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    if (!(cr.norm() > 0)) continue;
+    for (int i = 0; i < 3; ++i) {
+      const int a = t[i], b = t[(i + 1) % 3];
+      faces[{std::min(a, b), std::max(a, b)}].push_back(cr.normalized());
+    }
+  }
+  const double cos30 = std::cos(30.0 * 3.14159265358979323846 / 180);
+  std::vector<std::pair<Vec3, Vec3>> sharp;
+  for (const auto& [e, n] : faces)
+    if (n.size() != 2 || n[0].dot(n[1]) < cos30) sharp.emplace_back(mesh.vertices[e.first], mesh.vertices[e.second]);
+  if (sharp.empty()) return;
+  auto cell = [band](const Vec3& p) {
+    return std::array<long, 3>{std::lround(std::floor(p.x() / band)), std::lround(std::floor(p.y() / band)), std::lround(std::floor(p.z() / band))};
+  };
+  std::map<std::array<long, 3>, std::vector<int>> grid;
+  for (int i = 0; i < static_cast<int>(sharp.size()); ++i) {
+    const auto& [a, b] = sharp[i];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / band)));
+    for (int k = 0; k <= steps; ++k) {
+      auto& list = grid[cell(a + (b - a) * (static_cast<double>(k) / steps))];
+      if (list.empty() || list.back() != i) list.push_back(i);
+    }
+  }
+  for (SurfaceSample& smp : samples) {
+    const auto c = cell(smp.p_B);
+    for (int dx = -1; dx <= 1 && !smp.near_edge; ++dx)
+      for (int dy = -1; dy <= 1 && !smp.near_edge; ++dy)
+        for (int dz = -1; dz <= 1 && !smp.near_edge; ++dz) {
+          const auto it = grid.find({c[0] + dx, c[1] + dy, c[2] + dz});
+          if (it == grid.end()) continue;
+          for (int i : it->second) {
+            const auto& [a, b] = sharp[i];
+            const double t = std::clamp((smp.p_B - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+            if ((a + t * (b - a) - smp.p_B).norm() <= band) {
+              smp.near_edge = true;
+              break;
+            }
+          }
+        }
+  }
+}
+
+// Sphere tree by median splits along the longest axis; leaves of at most kLeaf samples.
+// Samples are reordered into leaf order, so that a leaf's queries walk one region of the field
+// (OpenVDB's accessor then hits its cached leaf).
+constexpr int kLeaf = 8;
+int build_tree(std::vector<SurfaceSample>& s, int begin, int end, std::vector<SampleNode>& nodes) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (int i = begin; i < end; ++i) {
+    lo = lo.cwiseMin(s[i].p_B);
+    hi = hi.cwiseMax(s[i].p_B);
+  }
+  const Vec3 c = 0.5 * (lo + hi);
+  double r = 0;
+  for (int i = begin; i < end; ++i) r = std::max(r, (s[i].p_B - c).norm());
+  const int id = static_cast<int>(nodes.size());
+  nodes.push_back({c, r, begin, end});
+  if (end - begin <= kLeaf) return id;
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const int mid = begin + (end - begin) / 2;
+  std::nth_element(s.begin() + begin, s.begin() + mid, s.begin() + end, [axis](const SurfaceSample& x, const SurfaceSample& y) {
+    if (x.p_B[axis] != y.p_B[axis]) return x.p_B[axis] < y.p_B[axis];
+    return std::lexicographical_compare(x.p_B.data(), x.p_B.data() + 3, y.p_B.data(), y.p_B.data() + 3);
+  });
+  const int l = build_tree(s, begin, mid, nodes);
+  const int rr = build_tree(s, mid, end, nodes);
+  nodes[id].left = l;
+  nodes[id].right = rr;
+  return id;
+}
+
+}  // namespace
+
+std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const FieldSettings& set) {
+  if (mesh.empty()) throw InputError("contact geometry: the mesh is empty");
+  init_openvdb();
+  std::shared_ptr<SolidField> f(new SolidField());
+  f->settings_ = set;
+  f->bounds_ = bounding_box(mesh);
+  f->grids_ = std::make_unique<Grids>();
+  f->grids_->voxel = set.voxel_m;
+  f->grids_->fine = level_set(mesh, set.voxel_m, 3.0, std::max(3.0, set.interior_band_m / set.voxel_m));
+
+  // The coarse bound: a wide-band field at h ≥ 1 mm, copied into a dense array over the box
+  // grown by the band. φ is 1-Lipschitz, so φ(p) ≥ φ(centre of p's cell) − h (≥ the half
+  // diagonal √3/2·h); beyond the band the background (the band's width) is itself a bound.
+  const double h = std::max(0.001, 4 * set.voxel_m);
+  const int band_cells = 6;
+  const openvdb::FloatGrid::Ptr coarse = level_set(mesh, h, band_cells + 2, 2.0);
+  f->coarse_h_ = h;
+  const Vec3 pad = Vec3::Constant(band_cells * h);
+  f->coarse_origin_ = f->bounds_.min - pad;
+  for (int a = 0; a < 3; ++a)
+    f->coarse_n_[a] = std::max(1, static_cast<int>(std::ceil((f->bounds_.size()[a] + 2 * pad[a]) / h)));
+  f->coarse_.resize(static_cast<std::size_t>(f->coarse_n_[0]) * f->coarse_n_[1] * f->coarse_n_[2]);
+  auto acc = coarse->getConstAccessor();
+  std::size_t idx = 0;
+  for (int i = 0; i < f->coarse_n_[0]; ++i)
+    for (int j = 0; j < f->coarse_n_[1]; ++j)
+      for (int k = 0; k < f->coarse_n_[2]; ++k) {
+        const Vec3 p = f->coarse_origin_ + h * Vec3(i + 0.5, j + 0.5, k + 0.5);
+        const double v = openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(p.x() / h, p.y() / h, p.z() / h));
+        // trilinear between exact voxel values is within h of φ too; take one more h of margin
+        f->coarse_[idx++] = static_cast<float>(v - h);
+      }
+
+  f->samples_ = surface_samples(mesh, set.sample_spacing_m);
+  if (f->samples_.empty()) throw InputError("contact geometry: the mesh has no triangle of non-zero area");
+  mark_edge_samples(mesh, std::max(set.sample_spacing_m, 5 * set.voxel_m), f->samples_);
+  f->nodes_.reserve(2 * f->samples_.size() / kLeaf + 2);
+  build_tree(f->samples_, 0, static_cast<int>(f->samples_.size()), f->nodes_);
+  return f;
+}
+
+double SolidField::lower_bound(const Vec3& p) const {
+  int c[3];
+  for (int a = 0; a < 3; ++a) {
+    c[a] = static_cast<int>(std::floor((p[a] - coarse_origin_[a]) / coarse_h_));
+    if (c[a] < 0 || c[a] >= coarse_n_[a]) {
+      // outside the dense box: the solid lies inside its bounding box
+      return (bounds_.min - p).cwiseMax(p - bounds_.max).cwiseMax(0.0).norm();
+    }
+  }
+  return coarse_[(static_cast<std::size_t>(c[0]) * coarse_n_[1] + c[1]) * coarse_n_[2] + c[2]];
+}
+
+std::size_t SolidField::memory_bytes() const {
+  return grids_->fine->memUsage() + coarse_.size() * sizeof(float) + samples_.size() * sizeof(SurfaceSample) +
+         nodes_.size() * sizeof(SampleNode);
+}
+
+std::size_t SolidField::active_voxels() const { return grids_->fine->activeVoxelCount(); }
+
+std::shared_ptr<const SolidField> cached_solid_field(const TriMesh& mesh, const FieldSettings& set) {
+  // Key: a hash of the vertex and index data and the settings. Collisions of a 64-bit FNV hash
+  // between the meshes of one run are not a practical concern.
+  std::uint64_t key = 1469598103934665603ULL;
+  auto mix = [&](const void* p, std::size_t n) {
+    const auto* c = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) {
+      key ^= c[i];
+      key *= 1099511628211ULL;
+    }
+  };
+  mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
+  mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
+  mix(&set.voxel_m, sizeof set.voxel_m);
+  mix(&set.sample_spacing_m, sizeof set.sample_spacing_m);
+  mix(&set.interior_band_m, sizeof set.interior_band_m);
+  constexpr std::size_t kRecent = 8;
+  static std::mutex m;
+  static std::map<std::uint64_t, std::weak_ptr<const SolidField>> cache;
+  static std::deque<std::shared_ptr<const SolidField>> recent;
+  auto keep = [&](const std::shared_ptr<const SolidField>& g) {
+    std::erase(recent, g);
+    recent.push_front(g);
+    if (recent.size() > kRecent) recent.pop_back();
+  };
+  {
+    std::lock_guard<std::mutex> lock(m);
+    if (auto it = cache.find(key); it != cache.end())
+      if (auto g = it->second.lock()) {
+        keep(g);
+        return g;
+      }
+  }
+  auto g = SolidField::build(mesh, set);
+  std::lock_guard<std::mutex> lock(m);
+  if (auto it = cache.find(key); it != cache.end())
+    if (auto other = it->second.lock()) return other;  // another thread was first
+  std::erase_if(cache, [](const auto& kv) { return kv.second.expired(); });
+  cache[key] = g;
+  keep(g);
+  return g;
+}
+
+double max_penetration(const SolidField& a, const Pose& X_WA, const SolidField& b, const Pose& X_WB) {
+  double deepest = 0;
+  auto one_way = [&](const SolidField& s, const SolidField& f, const Pose& X_FS) {
+    SolidField::Probe probe(f);
+    std::vector<int> stack{0};
+    while (!stack.empty()) {
+      const SampleNode& n = s.nodes()[stack.back()];
+      stack.pop_back();
+      if (f.lower_bound(X_FS * n.centre_B) > n.radius_m) continue;
+      if (n.left >= 0) {
+        stack.push_back(n.right);
+        stack.push_back(n.left);
+        continue;
+      }
+      for (int i = n.begin; i < n.end; ++i) deepest = std::max(deepest, -probe.phi(X_FS * s.samples()[i].p_B));
+    }
+  };
+  one_way(a, b, X_WB.inverse() * X_WA);
+  one_way(b, a, X_WA.inverse() * X_WB);
+  return deepest;
+}
+
+}  // namespace ff
