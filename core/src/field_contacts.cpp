@@ -22,26 +22,27 @@ struct Candidate {
   int side;  // 0: a sample of a in b's field, 1: of b in a's, 2: of a below the ground plane
   int sample;
   bool field_normal;  // the normal is the field's gradient, else the sample's own face's
+  Vec3 dir_W;         // the normal chosen from the cell's gradient, from F towards S
 };
 
-// Which of two normals a sample of one solid inside another's field takes (both turned to
-// point from the field's solid towards the sample's). Where they agree (within 3°) the
-// field's gradient, which turns smoothly over slopes and curves. Where they do not, one of the
-// solids has an edge there, and the contact's normal is the other solid's face:
-// - the sample lies near an edge of its own solid (a tilted part's corner pressed into a
-//   finger face): the field's gradient is that face's normal;
-// - otherwise the sample's own face is flat there and it is the field's solid that has an edge
-//   nearby (a finger face under the rim of a thin wall, a slab under the leading edge of a
-//   sliding part): the gradient points to the edge's side face, and as a contact it would push
-//   sideways and stop the part; the sample's own face normal is the contact's.
-// Beyond the fine band (|∇φ| ≈ 0: a deep penetration) the sample's own normal is all there is.
-constexpr double kAgree = 0.99863;  // cos 3°
-bool use_field_normal(const SurfaceSample& smp, const Mat3& R_FS, const Vec3& g_F) {
-  const double len = g_F.norm();
-  if (len < 0.5) return false;
-  if (-(R_FS * smp.n_B).dot(g_F) >= kAgree * len) return true;
-  return smp.near_edge;
-}
+// Which normal a sample of solid S inside the field of solid F takes: F's gradient (turned
+// smoothly over slopes and curves) or the sample's own face normal, both as pointing from F
+// towards S.
+// - They agree within 3°: the gradient.
+// - They do not: follow the gradient out of F by the depth, to q on F's surface. In a true
+//   contact q lies off S's surface by about that depth (a curved part on a flat face, a corner
+//   pressed into a face): the gradient. Where q lies on S's surface instead, the gradient runs
+//   along S: F has an edge there, and its side face is the nearest surface (a slab under the
+//   leading edge of a sliding part, a finger face under the rim of a thin wall). Taken as a
+//   contact that point would push sideways and stop the part; the sample's own face is the
+//   contact there — unless the sample itself sits at an edge of S (its face then says little,
+//   and F's face decides).
+// - A sample less than a tenth of a voxel deep keeps its own face's normal (unless it sits at
+//   an edge of S): it cannot tell the cases apart, the surfaces are tangent there anyway, and
+//   the gradient's blend near an edge of F would tilt it into a small ramp.
+// - Beyond the fine band (|∇φ| ≈ 0: a deep penetration) the sample's own normal is all there is.
+constexpr double kAgree = 0.99863;     // cos 3°
+constexpr double kSmoothNear = 0.99863;  // cos 3°
 
 class FieldContactModel;
 
@@ -114,7 +115,9 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   const SolidField& s = *model_.bodies[s_body].field;
   const SolidField& f = *model_.bodies[f_body].field;
   SolidField::Probe& probe = *probes_[f_body];
+  SolidField::Probe& own_probe = *probes_[s_body];
   const Pose X_FS = X_WB[f_body].inverse() * X_WB[s_body];
+  const double min_depth = 0.1 * f.settings().voxel_m;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
   stack_.assign(1, 0);
@@ -133,7 +136,19 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
       Vec3 g_F;
       const double phi = probe.phi_gradient(p_F, g_F);
       if (phi >= 0) continue;
-      cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, use_field_normal(smp, X_FS.linear(), g_F)});
+      const Vec3 own_F = -(X_FS.linear() * smp.n_B);
+      const double len = g_F.norm();
+      bool field = false;
+      if (len >= 0.5 && (-phi >= min_depth || smp.near_edge)) {
+        const Vec3 u_F = g_F / len;
+        field = own_F.dot(u_F) >= kAgree;
+        if (!field) {
+          const Vec3 q_S = X_FS.inverse() * Vec3(p_F - phi * u_F);  // −φ = depth, along the gradient
+          field = own_probe.phi(q_S) >= -0.5 * phi || smp.near_edge;
+        }
+      }
+      const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
+      cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
     }
   }
 }
@@ -154,7 +169,7 @@ void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {
     for (int i = n.begin; i < n.end; ++i) {
       const SurfaceSample& smp = s.samples()[i];
       const Vec3 p_W = X_WB * smp.p_B;
-      if (p_W.z() < z0) cand_.push_back({p_W, p_W, z0 - p_W.z(), smp.area_m2, 2, i, false});
+      if (p_W.z() < z0) cand_.push_back({p_W, p_W, z0 - p_W.z(), smp.area_m2, 2, i, false, Vec3::UnitZ()});
     }
   }
 }
@@ -186,15 +201,14 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
       cp.n_W = Vec3::UnitZ();
     } else {
       // the penetrated field's gradient points out of it, towards the sample's own body
-      const int s_body = c.side == 0 ? a : b, f_body = c.side == 0 ? b : a;
-      const SurfaceSample& smp = model_.bodies[s_body].field->samples()[c.sample];
-      Vec3 dir = -(X_WB[s_body].linear() * smp.n_B);
+      const int f_body = c.side == 0 ? b : a;
+      Vec3 dir = c.dir_W;
       if (c.field_normal) {
-        // the smooth gradient, held to the same test as the cell's (it reaches one voxel
-        // further, and near an edge of the field's solid it can turn where the cell's did not)
+        // the smooth gradient where it stays near the cell's (it reaches a voxel further, and
+        // close to an edge of F it can turn where the cell's did not)
         const Vec3 g = X_WB[f_body].linear() * probes_[f_body]->gradient(c.p_F);
         const double len = g.norm();
-        if (len > 0.5 && (smp.near_edge || g.dot(dir) >= kAgree * len)) dir = g / len;
+        if (len > 0.5 && g.dot(dir) >= kSmoothNear * len) dir = g / len;
       }
       cp.n_W = c.side == 0 ? dir : Vec3(-dir);
     }
