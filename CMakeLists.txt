@@ -50,8 +50,8 @@ find_package(PkgConfig REQUIRED)
 # libboost-iostreams-dev. The distance fields of the contact geometry (core/src/solid_field.cpp).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 find_package(OpenVDB REQUIRED)
-# FCL: exact mesh distances, the reference the fields are held against and the measured
-# clearance of imprint fingers (its fcl.pc forces C++11: the CMake config instead).
+# FCL: exact mesh distances, the independent reference the tests hold the distance fields
+# against (its fcl.pc forces C++11: the CMake config instead).
 find_package(fcl CONFIG REQUIRED)
 find_program(OPENSCAD_EXECUTABLE openscad)
 

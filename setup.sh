@@ -13,7 +13,7 @@ packages=(
   libeigen3-dev libode-dev libbullet-dev libbullet-extras-dev libsimbody-dev
   libfcl-dev libccd-dev libnlopt-cxx-dev liburdfdom-dev libqhull-dev
   libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libcli11-dev
-  libgtest-dev libbenchmark-dev libcgal-dev
+  libgtest-dev libbenchmark-dev libcgal-dev libopenvdb-dev libboost-iostreams-dev
   openscad admesh xvfb xauth librsvg2-bin time
 )
 

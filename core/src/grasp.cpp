@@ -399,6 +399,7 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     rec.X_TO_final = X_WT.inverse() * X_WO;
     rec.X_WO_final = X_WO;
     const double slip = (rec.X_TO_final * p_OQ).norm();
+    rec.slip_m = slip;
     bool on_fixture = false;
     for (const Contact& c : w->contacts()) {
       if (pair_is(c, is_object, env)) on_fixture = true;

@@ -12,6 +12,7 @@
 #include <deque>
 #include <map>
 #include <mutex>
+#include <limits>
 #include <numeric>
 
 #include "fingerforge/error.hpp"
@@ -242,14 +243,16 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
     f->coarse_n_[a] = std::max(1, static_cast<int>(std::ceil((f->bounds_.size()[a] + 2 * pad[a]) / h)));
   f->coarse_.resize(static_cast<std::size_t>(f->coarse_n_[0]) * f->coarse_n_[1] * f->coarse_n_[2]);
   auto acc = coarse->getConstAccessor();
+  const double inside_background = 0.999 * 2.0 * h;  // the interior band: 2 voxels
   std::size_t idx = 0;
   for (int i = 0; i < f->coarse_n_[0]; ++i)
     for (int j = 0; j < f->coarse_n_[1]; ++j)
       for (int k = 0; k < f->coarse_n_[2]; ++k) {
         const Vec3 p = f->coarse_origin_ + h * Vec3(i + 0.5, j + 0.5, k + 0.5);
         const double v = openvdb::tools::BoxSampler::sample(acc, openvdb::Vec3R(p.x() / h, p.y() / h, p.z() / h));
-        // trilinear between exact voxel values is within h of φ too; take one more h of margin
-        f->coarse_[idx++] = static_cast<float>(v - h);
+        // trilinear between exact voxel values is within h of φ too; take one more h of margin.
+        // Deeper inside than the band the grid holds −background, which bounds nothing.
+        f->coarse_[idx++] = v <= -inside_background ? -std::numeric_limits<float>::infinity() : static_cast<float>(v - h);
       }
 
   f->samples_ = surface_samples(mesh, set.sample_spacing_m);

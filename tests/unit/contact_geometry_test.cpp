@@ -1,1 +1,183 @@
+// The contact geometry of solids (solid_field.hpp, field_contacts.hpp) against exact answers:
+// FCL's exact mesh distances as the independent reference for the fields' depths and normals,
+// and analytic sphere- and cylinder-on-plane contacts.
 #include <gtest/gtest.h>
+
+#include <fcl/narrowphase/distance.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "fingerforge/field_contacts.hpp"
+#include "fingerforge/solid_field.hpp"
+
+using namespace ff;
+
+namespace {
+
+TriMesh uv_sphere(double r, int seg, int rings) {
+  TriMesh m;
+  m.vertices.push_back(Vec3(0, 0, -r));
+  for (int i = 1; i < rings; ++i) {
+    const double th = std::numbers::pi * i / rings - std::numbers::pi / 2;
+    for (int j = 0; j < seg; ++j) {
+      const double ph = 2 * std::numbers::pi * j / seg;
+      m.vertices.push_back(r * Vec3(std::cos(th) * std::cos(ph), std::cos(th) * std::sin(ph), std::sin(th)));
+    }
+  }
+  m.vertices.push_back(Vec3(0, 0, r));
+  auto at = [&](int i, int j) { return 1 + (i - 1) * seg + (j % seg); };
+  const int top = static_cast<int>(m.vertices.size()) - 1;
+  for (int j = 0; j < seg; ++j) m.triangles.push_back({0, at(1, j + 1), at(1, j)});
+  for (int i = 1; i < rings - 1; ++i)
+    for (int j = 0; j < seg; ++j) {
+      m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+      m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+    }
+  for (int j = 0; j < seg; ++j) m.triangles.push_back({top, at(rings - 1, j), at(rings - 1, j + 1)});
+  return m;
+}
+
+// Exact unsigned distance from p to the mesh surface and the nearest point, by FCL (a BVH of
+// the triangles against a point-sized sphere).
+struct Exact {
+  double distance;
+  Vec3 nearest;
+};
+class FclReference {
+ public:
+  explicit FclReference(const TriMesh& m) : bvh_(std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>()) {
+    std::vector<fcl::Vector3d> v(m.vertices.begin(), m.vertices.end());
+    std::vector<fcl::Triangle> t;
+    for (const auto& tri : m.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
+    bvh_->beginModel();
+    bvh_->addSubModel(v, t);
+    bvh_->endModel();
+  }
+  Exact at(const Vec3& p) const {
+    fcl::CollisionObjectd mesh(bvh_), point(std::make_shared<fcl::Sphered>(1e-9));
+    point.setTranslation(p);
+    fcl::DistanceRequestd req(true);
+    fcl::DistanceResultd res;
+    fcl::distance(&mesh, &point, req, res);
+    return {res.min_distance + 1e-9, res.nearest_points[0]};
+  }
+
+ private:
+  std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> bvh_;
+};
+
+double angle_deg(const Vec3& a, const Vec3& b) { return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0)) * 180 / std::numbers::pi; }
+
+}  // namespace
+
+TEST(SolidField, DepthAndNormalAgreeWithFclExactDistance) {
+  // a fine cylinder (Ø 20 mm, 360 facets), points from 0.3 mm inside to 0.3 mm outside its
+  // side, away from the caps: the depths contacts have (at rest ~0.05 mm). Measured deeper:
+  // at 0.45–0.5 mm OpenVDB's interior values are off by up to 0.009 mm and the gradient by up
+  // to 3.4° (docs/engines.md).
+  const TriMesh m = make_cylinder_mesh(0.01, 0.02, 360);
+  const auto f = SolidField::build(m, FieldSettings{});
+  const FclReference ref(m);
+  SolidField::Probe probe(*f);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> ang(0, 2 * std::numbers::pi), rad(0.0097, 0.0103), z(-0.005, 0.005);
+  double worst_depth = 0, worst_angle = 0;
+  for (int i = 0; i < 500; ++i) {
+    const double a = ang(rng), r = rad(rng);
+    const Vec3 p(r * std::cos(a), r * std::sin(a), z(rng));
+    const Exact e = ref.at(p);
+    const bool inside = std::hypot(p.x(), p.y()) < 0.01 * std::cos(std::numbers::pi / 360);  // inside the polygon's incircle
+    const bool outside = std::hypot(p.x(), p.y()) > 0.01;
+    if (!inside && !outside) continue;  // between a facet and its circle: sign unknown to this test
+    const double exact_phi = inside ? -e.distance : e.distance;
+    worst_depth = std::max(worst_depth, std::abs(probe.phi(p) - exact_phi));
+    // the depth against FCL's exact distance to the mesh, the normal against the cylinder's
+    // analytic (radial) one
+    const double ang_err = angle_deg(probe.gradient(p), Vec3(p.x(), p.y(), 0));
+    worst_angle = std::max(worst_angle, ang_err);
+  }
+  EXPECT_LE(worst_depth * 1e3, 0.02) << "mm";
+  EXPECT_LE(worst_angle, 0.5) << "deg";
+}
+
+TEST(SolidField, LowerBoundNeverExceedsTheDistance) {
+  const TriMesh m = make_box_mesh(Vec3(0.01, 0.005, 0.02));
+  const auto f = SolidField::build(m, FieldSettings{});
+  const FclReference ref(m);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-0.04, 0.04);
+  for (int i = 0; i < 2000; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const bool inside = std::abs(p.x()) < 0.01 && std::abs(p.y()) < 0.005 && std::abs(p.z()) < 0.02;
+    const double phi = inside ? -ref.at(p).distance : ref.at(p).distance;
+    ASSERT_LE(f->lower_bound(p), phi + 1e-9) << p.transpose();
+  }
+}
+
+TEST(SolidField, CacheReturnsTheSameFieldAndFreesUnusedOnes) {
+  const TriMesh m = make_cylinder_mesh(0.01, 0.02, 32);
+  FieldSettings s;
+  auto a = cached_solid_field(m, s), b = cached_solid_field(m, s);
+  EXPECT_EQ(a.get(), b.get());
+  std::weak_ptr<const SolidField> weak = a;
+  a.reset();
+  b.reset();
+  EXPECT_FALSE(weak.expired());  // among the recently used
+  for (int i = 0; i < 12; ++i) {
+    FieldSettings other;
+    other.sample_spacing_m = 0.0011 + 0.0001 * i;
+    cached_solid_field(m, other);
+  }
+  EXPECT_TRUE(weak.expired());
+}
+
+namespace {
+// The manifold between a solid at X_WS and a slab whose top face is the plane through the
+// origin with normal n = R·z.
+std::vector<ContactPoint> on_plane(const TriMesh& solid, const Pose& X_WS, const Mat3& R) {
+  WorldDesc d;
+  BodyDesc slab;
+  slab.role = BodyRole::Fixture;
+  slab.dynamic = false;
+  slab.X_WB.linear() = R;
+  d.bodies.push_back(slab);
+  BodyDesc o;
+  o.role = BodyRole::Object;
+  o.X_WB = X_WS;
+  d.bodies.push_back(o);
+  const auto model = contact_model_for(d, {cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{}),
+                                           cached_solid_field(solid, FieldSettings{})});
+  auto q = model->make_query();
+  std::vector<ContactPoint> out;
+  q->find({slab.X_WB, X_WS}, true, out);
+  return out;
+}
+}  // namespace
+
+TEST(FieldContacts, SphereAndCylinderOnAPlaneGiveTheAnalyticNormalAndDepth) {
+  const double r = 0.01, depth = 0.0001;
+  for (double tilt_deg : {0.0, 20.0}) {
+    SCOPED_TRACE(tilt_deg);
+    const Mat3 R = Eigen::AngleAxisd(tilt_deg * std::numbers::pi / 180, Vec3::UnitX()).toRotationMatrix();
+    const Vec3 n = R * Vec3::UnitZ();
+    const TriMesh shapes[2] = {uv_sphere(r, 360, 180), make_cylinder_mesh(r, 0.02, 360, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0)))};
+    for (const TriMesh& shape : shapes) {
+      Pose X = Pose::Identity();
+      X.linear() = R;
+      X.translation() = n * (r - depth);
+      const auto c = on_plane(shape, X, R);
+      ASSERT_FALSE(c.empty());
+      const ContactPoint* deepest = &c[0];
+      for (const auto& p : c) {
+        if (p.depth_m > deepest->depth_m) deepest = &p;
+        // from the slab (a, body 0) into... b is the solid: the normal points from b into a
+        // patch points: the curved surface turns by up to asin(a/r) at the patch's rim, a = √(2rδ)
+        EXPECT_LE(angle_deg(-p.n_W, n), std::asin(std::sqrt(2 * r * depth) / r) * 180 / std::numbers::pi + 0.5);
+      }
+      EXPECT_LE(angle_deg(-deepest->n_W, n), 0.5);
+      EXPECT_NEAR(deepest->depth_m * 1e3, depth * 1e3, 0.02);
+    }
+  }
+}
