@@ -120,58 +120,40 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   const double min_depth = 0.1 * f.settings().voxel_m;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
-  stack_.assign(1, 0);
-  while (!stack_.empty()) {
-    const SampleNode& n = s.nodes()[stack_.back()];
-    stack_.pop_back();
-    if (f.lower_bound(X_FS * n.centre_B) > n.radius_m) continue;
-    if (n.left >= 0) {
-      stack_.push_back(n.right);
-      stack_.push_back(n.left);
-      continue;
-    }
-    for (int i = n.begin; i < n.end; ++i) {
-      const SurfaceSample& smp = s.samples()[i];
-      const Vec3 p_F = X_FS * smp.p_B;
-      Vec3 g_F;
-      const double phi = probe.phi_gradient(p_F, g_F);
-      if (phi >= 0) continue;
-      const Vec3 own_F = -(X_FS.linear() * smp.n_B);
-      const double len = g_F.norm();
-      bool field = false;
-      if (len >= 0.5 && (-phi >= min_depth || smp.near_edge)) {
-        const Vec3 u_F = g_F / len;
-        field = own_F.dot(u_F) >= kAgree;
-        if (!field) {
-          const Vec3 q_S = X_FS.inverse() * Vec3(p_F - phi * u_F);  // −φ = depth, along the gradient
-          field = own_probe.phi(q_S) >= -0.5 * phi || smp.near_edge;
-        }
+  auto cannot_reach = [&](const SampleNode& n) { return f.lower_bound(X_FS * n.centre_B) > n.radius_m; };
+  auto take_if_inside = [&](int i) {
+    const SurfaceSample& smp = s.samples()[i];
+    const Vec3 p_F = X_FS * smp.p_B;
+    Vec3 g_F;
+    const double phi = probe.phi_gradient(p_F, g_F);
+    if (phi >= 0) return;
+    const Vec3 own_F = -(X_FS.linear() * smp.n_B);
+    const double len = g_F.norm();
+    bool field = false;
+    if (len >= 0.5 && (-phi >= min_depth || smp.near_edge)) {
+      const Vec3 u_F = g_F / len;
+      field = own_F.dot(u_F) >= kAgree;
+      if (!field) {
+        const Vec3 q_S = X_FS.inverse() * Vec3(p_F - phi * u_F);  // −φ = depth, along the gradient
+        field = own_probe.phi(q_S) >= -0.5 * phi || smp.near_edge;
       }
-      const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
-      cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
     }
-  }
+    const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
+    cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
+  };
+  s.for_each_sample(cannot_reach, take_if_inside, stack_);
 }
 
 void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {
   const SolidField& s = *model_.bodies[body].field;
   const double z0 = model_.ground_z_m;
-  stack_.assign(1, 0);
-  while (!stack_.empty()) {
-    const SampleNode& n = s.nodes()[stack_.back()];
-    stack_.pop_back();
-    if ((X_WB * n.centre_B).z() - n.radius_m > z0) continue;
-    if (n.left >= 0) {
-      stack_.push_back(n.right);
-      stack_.push_back(n.left);
-      continue;
-    }
-    for (int i = n.begin; i < n.end; ++i) {
-      const SurfaceSample& smp = s.samples()[i];
-      const Vec3 p_W = X_WB * smp.p_B;
-      if (p_W.z() < z0) cand_.push_back({p_W, p_W, z0 - p_W.z(), smp.area_m2, 2, i, false, Vec3::UnitZ()});
-    }
-  }
+  auto above_plane = [&](const SampleNode& n) { return (X_WB * n.centre_B).z() - n.radius_m > z0; };
+  auto take_if_below = [&](int i) {
+    const SurfaceSample& smp = s.samples()[i];
+    const Vec3 p_W = X_WB * smp.p_B;
+    if (p_W.z() < z0) cand_.push_back({p_W, p_W, z0 - p_W.z(), smp.area_m2, 2, i, false, Vec3::UnitZ()});
+  };
+  s.for_each_sample(above_plane, take_if_below, stack_);
 }
 
 // Turns one pair's candidates into contact points; normals only for the points kept.

@@ -13,7 +13,6 @@
 #include <map>
 #include <mutex>
 #include <limits>
-#include <numeric>
 
 #include "fingerforge/error.hpp"
 
@@ -327,20 +326,11 @@ std::shared_ptr<const SolidField> cached_solid_field(const TriMesh& mesh, const 
 
 double max_penetration(const SolidField& a, const Pose& X_WA, const SolidField& b, const Pose& X_WB) {
   double deepest = 0;
+  std::vector<int> stack;
   auto one_way = [&](const SolidField& s, const SolidField& f, const Pose& X_FS) {
     SolidField::Probe probe(f);
-    std::vector<int> stack{0};
-    while (!stack.empty()) {
-      const SampleNode& n = s.nodes()[stack.back()];
-      stack.pop_back();
-      if (f.lower_bound(X_FS * n.centre_B) > n.radius_m) continue;
-      if (n.left >= 0) {
-        stack.push_back(n.right);
-        stack.push_back(n.left);
-        continue;
-      }
-      for (int i = n.begin; i < n.end; ++i) deepest = std::max(deepest, -probe.phi(X_FS * s.samples()[i].p_B));
-    }
+    s.for_each_sample([&](const SampleNode& n) { return f.lower_bound(X_FS * n.centre_B) > n.radius_m; },
+                      [&](int i) { deepest = std::max(deepest, -probe.phi(X_FS * s.samples()[i].p_B)); }, stack);
   };
   one_way(a, b, X_WB.inverse() * X_WA);
   one_way(b, a, X_WA.inverse() * X_WB);

@@ -17,7 +17,6 @@
 #include <Simbody.h>
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>

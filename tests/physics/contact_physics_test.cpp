@@ -12,6 +12,7 @@
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/registry.hpp"
+#include "engine_test.hpp"
 #include "test_support.hpp"
 
 using namespace ff;
@@ -20,23 +21,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-std::vector<std::string> engines() {
-  auto names = Registry::global().names(PluginKind::Engine);
-  if (names.empty()) names.push_back("(none found)");
-  return names;
-}
-
-class ContactPhysics : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
-    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
-  }
-  GraspSimulator simulator(const Scenario& s, FingerPair f) const {
-    return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);
-  }
-  PluginPtr<Engine> engine_{nullptr, nullptr};
-};
+class ContactPhysics : public test::EngineTest {};
 
 TriMesh scad_solid(const test::TempDir& dir, const std::string& name, const std::string& code) {
   const auto file = dir / (name + ".scad");
@@ -92,7 +77,7 @@ TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
   s.gripper.force_N = 2.0;
   s.material.mu_finger_object = 0.4;
   FingerPair flat = base_fingers(s);
-  const bool slow = Registry::global().find(PluginKind::Engine, GetParam())->has("compliant-contact");
+  const bool slow = engine_has("compliant-contact");
   std::vector<Vec3> tilts{Vec3::Zero(), Vec3(0, 0, 4 * kDeg), Vec3(0, 0, 8 * kDeg), Vec3(0, 4 * kDeg, 0), Vec3(0, 8 * kDeg, 0)};
   if (slow) tilts = {Vec3::Zero(), Vec3(0, 0, 8 * kDeg), Vec3(0, 8 * kDeg, 0)};  // seconds per grasp: the extremes
   {
@@ -140,7 +125,7 @@ TEST_P(ContactPhysics, ImprintAtRestReturnsThePressingForce) {
   d.bodies.push_back(o);
   d.contact_model = contact_model_for(d, {cached_solid_field(finger, FieldSettings{}), cached_solid_field(peg, FieldSettings{})});
   auto w = engine_->build(d);
-  const bool compliant = Registry::global().find(PluginKind::Engine, GetParam())->has("compliant-contact");
+  const bool compliant = engine_has("compliant-contact");
   const int steps = compliant ? 300 : 500;
   Vec3 sum = Vec3::Zero();
   int n = 0;
@@ -159,9 +144,4 @@ TEST_P(ContactPhysics, ImprintAtRestReturnsThePressingForce) {
   EXPECT_LT(w->body_state(1).v_WB.norm(), 1e-3);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, ContactPhysics, ::testing::ValuesIn(engines()), [](const auto& info) {
-  std::string n = info.param;
-  for (char& c : n)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  return n;
-});
+INSTANTIATE_TEST_SUITE_P(AllEngines, ContactPhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);

@@ -8,29 +8,17 @@
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/registry.hpp"
 #include "fingerforge/scad.hpp"
+#include "engine_test.hpp"
 #include "test_support.hpp"
 
 using namespace ff;
 
 namespace {
 
-std::vector<std::string> engines() {
-  auto names = Registry::global().names(PluginKind::Engine);
-  if (names.empty()) names.push_back("(none found)");
-  return names;
-}
-
-class EngineGrasp : public ::testing::TestWithParam<std::string> {
+class EngineGrasp : public test::EngineTest {
  protected:
-  void SetUp() override {
-    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
-    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
-  }
-  GraspSimulator simulator(const Scenario& s, FingerPair f) const {
-    return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);
-  }
+  using EngineTest::simulator;
   GraspSimulator simulator(const Scenario& s) const { return simulator(s, base_fingers(s)); }
-  PluginPtr<Engine> engine_{nullptr, nullptr};
 };
 
 bool same(const GraspRecord& a, const GraspRecord& b) {
@@ -117,7 +105,7 @@ TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
   PerturbationSpec spec = s.quality.evaluation;
   // A compliant-contact engine takes seconds per grasp (docs/engines.md): a shorter batch
   // still runs on both thread counts and must match grasp for grasp.
-  const bool slow = Registry::global().find(PluginKind::Engine, GetParam())->has("compliant-contact");
+  const bool slow = engine_has("compliant-contact");
   spec.grasps = slow ? 8 : 40;
   std::vector<Pose> grasps;
   for (const auto& g : perturbed_grasps(s.X_OT_nominal, spec, 99)) grasps.push_back(g.X_OT);
@@ -177,10 +165,4 @@ TEST_P(EngineGrasp, VGrooveFingersHoldThePegInTheGroove) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, EngineGrasp, ::testing::ValuesIn(engines()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllEngines, EngineGrasp, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);

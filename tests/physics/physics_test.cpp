@@ -9,6 +9,7 @@
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/field_contacts.hpp"
 #include "fingerforge/registry.hpp"
+#include "engine_test.hpp"
 
 using namespace ff;
 
@@ -16,20 +17,7 @@ namespace {
 
 constexpr double g = 9.81;
 
-std::vector<std::string> engines() {
-  auto names = Registry::global().names(PluginKind::Engine);
-  if (names.empty()) names.push_back("(none found)");
-  return names;
-}
-
-class EnginePhysics : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override {
-    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
-    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
-  }
-  PluginPtr<Engine> engine_{nullptr, nullptr};
-};
+class EnginePhysics : public test::EngineTest {};
 
 std::shared_ptr<const SolidField> box_field(const Vec3& half, const Pose& X = Pose::Identity(), FieldSettings f = {}) {
   return cached_solid_field(make_box_mesh(half, X), f);
@@ -113,15 +101,14 @@ TEST_P(EnginePhysics, BoxRestsOnFixture) {
 TEST_P(EnginePhysics, InclineHoldsBelowFrictionAngle) {
   const double mu = 0.4, theta_star = std::atan(mu);
   const double theta = theta_star - 3 * std::numbers::pi / 180;
-  const PluginInfo* info = Registry::global().find(PluginKind::Engine, GetParam());
-  if (info->has("stiction")) {
+  if (engine_has("stiction")) {
     EXPECT_LT(std::abs(slide(*engine_, theta, mu, 1.0)), 0.001);
     return;
   }
   // Regularized friction (capability "regularized-friction"): below the transition velocity
   // vt the friction force is μ·N·v/vt, so the block creeps at the speed where that balances
   // the slope, v = vt·tanθ/μ. Stated for two transition velocities: the creep must follow vt.
-  ASSERT_TRUE(info->has("regularized-friction")) << "an engine without stiction must declare regularized friction";
+  ASSERT_TRUE(engine_has("regularized-friction")) << "an engine without stiction must declare regularized friction";
   for (double vt_mm_s : {10.0, 5.0}) {
     SCOPED_TRACE(vt_mm_s);
     const auto s = slide_at(*engine_, theta, mu, {0.5, 1.0}, {{"transition_velocity_mm_s", std::to_string(vt_mm_s)}});
@@ -184,10 +171,4 @@ TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(engines()),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n)
-                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);

@@ -54,6 +54,24 @@ class SolidField {
   const FieldSettings& settings() const { return settings_; }
   /// A cheap lower bound of the signed distance φ(p_B) (coarse field, or the bounding box).
   double lower_bound(const Vec3& p_B) const;
+  /// Walks the sample tree: `skip(node)` true prunes a node with everything below it; each
+  /// leaf that is not pruned gets `visit(sample index)` for its samples, in tree order (a
+  /// fixed order). `stack` is the caller's scratch, so a walk allocates nothing once grown.
+  template <class Skip, class Visit>
+  void for_each_sample(Skip skip, Visit visit, std::vector<int>& stack) const {
+    stack.assign(1, 0);
+    while (!stack.empty()) {
+      const SampleNode& n = nodes_[stack.back()];
+      stack.pop_back();
+      if (skip(n)) continue;
+      if (n.left >= 0) {
+        stack.push_back(n.right);
+        stack.push_back(n.left);
+        continue;
+      }
+      for (int i = n.begin; i < n.end; ++i) visit(i);
+    }
+  }
   /// Bytes held: fine grid, coarse grid, samples and tree.
   std::size_t memory_bytes() const;
   std::size_t active_voxels() const;

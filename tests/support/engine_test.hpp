@@ -1,0 +1,43 @@
+// The fixture of the tests that run once per engine plugin found (physics, grasp, contact
+// physics): the engine names to instantiate over, the engine under test, a simulator of a
+// scenario on it, and a test-name suffix made from the engine's name.
+#pragma once
+#include <gtest/gtest.h>
+
+#include <cctype>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fingerforge/grasp.hpp"
+#include "fingerforge/registry.hpp"
+
+namespace ff::test {
+
+inline std::vector<std::string> engine_names() {
+  auto names = Registry::global().names(PluginKind::Engine);
+  if (names.empty()) names.push_back("(none found)");
+  return names;
+}
+
+inline std::string engine_param_name(const ::testing::TestParamInfo<std::string>& info) {
+  std::string n = info.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+}
+
+class EngineTest : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
+    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
+  }
+  GraspSimulator simulator(const Scenario& s, FingerPair f) const {
+    return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);
+  }
+  bool engine_has(const char* capability) const { return Registry::global().find(PluginKind::Engine, GetParam())->has(capability); }
+  PluginPtr<Engine> engine_{nullptr, nullptr};
+};
+
+}  // namespace ff::test
