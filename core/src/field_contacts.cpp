@@ -161,8 +161,6 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
   const std::size_t n = cand_.size();
   if (n == 0) return;
   const std::size_t k = static_cast<std::size_t>(model_.points_per_pair);
-  double total_area = 0;
-  for (const Candidate& c : cand_) total_area += c.area;
   if (manifold && n > k) {
     pick_spread_points(
         n, k, [&](std::size_t i) { return cand_[i].depth; },
@@ -171,7 +169,12 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
     picked_.resize(n);
     for (std::size_t i = 0; i < n; ++i) picked_[i] = i;
   }
-  const double area_each = manifold ? total_area / static_cast<double>(picked_.size()) : 0;
+  // a manifold's points share the pair's touching area; otherwise each sample keeps its own
+  double area_each = 0;
+  if (manifold) {
+    for (const Candidate& c : cand_) area_each += c.area;
+    area_each /= static_cast<double>(picked_.size());
+  }
   for (std::size_t idx : picked_) {
     const Candidate& c = cand_[idx];
     ContactPoint cp;

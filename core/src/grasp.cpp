@@ -110,20 +110,12 @@ struct Failure {
 
 }  // namespace
 
-FieldSettings field_settings(const ContactSpec& c) {
-  FieldSettings f;
-  f.voxel_m = c.voxel_m;
-  f.sample_spacing_m = c.sample_spacing_m;
-  f.interior_band_m = c.interior_band_m;
-  return f;
-}
-
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh) {
   GraspModel m;
   m.scenario = s;
   m.object = object_mesh ? *object_mesh : load_solid(s.object.mesh, "object");
   m.object_mass = mass_properties(m.object, s.object.mass_kg);
-  const FieldSettings fs = field_settings(s.contact);
+  const FieldSettings& fs = s.contact.field;
   m.object_field = cached_solid_field(m.object, fs);
   if (s.fixture.mesh) m.fixture_field = cached_solid_field(load_solid(*s.fixture.mesh, "fixture"), fs);
   require_solid(fingers.left, "left finger");

@@ -281,11 +281,11 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   }
   if (top.has("contact")) {
     Fields f = top.map("contact");
-    ContactSpec& c = s.contact;
-    c.voxel_m = f.number_in("voxel_mm", 0.02, 2, 0.2, true) * kMmToM;
-    c.sample_spacing_m = f.number_in("sample_spacing_mm", 0.1, 10, 1.0, true) * kMmToM;
-    c.interior_band_m = f.number_in("interior_band_mm", 0.1, 50, 2.0, true) * kMmToM;
-    c.points_per_pair = static_cast<int>(f.integer_in("points_per_pair", 1, 64, 8));
+    FieldSettings& c = s.contact.field;
+    c.voxel_m = f.number_in("voxel_mm", 0.02, 2, c.voxel_m * kMToMm, true) * kMmToM;
+    c.sample_spacing_m = f.number_in("sample_spacing_mm", 0.1, 10, c.sample_spacing_m * kMToMm, true) * kMmToM;
+    c.interior_band_m = f.number_in("interior_band_mm", 0.1, 50, c.interior_band_m * kMToMm, true) * kMmToM;
+    s.contact.points_per_pair = f.integer_in("points_per_pair", 1, 64, s.contact.points_per_pair);
     f.finish();
   } else {
     top.node("contact", false);

@@ -275,13 +275,11 @@ class BulletWorld final : public World {
       btManifoldPoint pt(A->getWorldTransform().invXform(on_A), B->getWorldTransform().invXform(on_B), n, -p.depth_m);
       pt.m_positionWorldOnA = on_A;
       pt.m_positionWorldOnB = on_B;
-      pt.m_combinedFriction = desc_.material.mu(role(p.body_a), role(p.body_b));
+      pt.m_combinedFriction = desc_.mu_between(p.body_a, p.body_b);
       pt.m_combinedRestitution = desc_.material.restitution;
       m->addManifoldPoint(pt, true);
     }
   }
-
-  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
 
   // The forces of the step just taken, from the impulses Bullet applied at core's points (in
   // the order core gave them).

@@ -234,8 +234,6 @@ class OdeWorld final : public World {
     dBodyAddForce(bodies_[desc_.finger_right], f.x(), f.y(), f.z());
   }
 
-  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
-
   // Core's manifold for the current poses; each point becomes a contact joint (none between
   // two bodies that do not move: the base touching the fixture is reported, not resolved).
   void collide() {
@@ -273,7 +271,7 @@ class OdeWorld final : public World {
       ct.surface.bounce = desc_.material.restitution;
       ct.surface.bounce_vel = 0.01;
     }
-    ct.surface.mu = desc_.material.mu(role(p.body_a), role(p.body_b));
+    ct.surface.mu = desc_.mu_between(p.body_a, p.body_b);
     ct.surface.soft_erp = set_.contact_erp;
     ct.surface.soft_cfm = set_.contact_cfm;
     dJointID j = dJointCreateContact(world_, contact_group_, &ct);

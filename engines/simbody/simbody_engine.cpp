@@ -310,7 +310,6 @@ class SimbodyWorld final : public ff::World {
     const ff::Vec3 w = from_simtk(V_WB_[id][0]), v = from_simtk(V_WB_[id][1]);
     return v + w.cross(p_W - X_WB_[id].translation());
   }
-  BodyRole role(int id) const { return id < 0 ? BodyRole::Fixture : desc_.bodies[id].role; }
   // The force on body a at one contact sample (module comment: elastic foundation,
   // Hunt–Crossley damping, regularized Coulomb friction).
   ff::Vec3 sample_force(const ff::ContactPoint& p) const {
@@ -322,7 +321,7 @@ class SimbodyWorld final : public ff::World {
     const double speed = vt.norm();
     ff::Vec3 f = fn * p.n_W;
     if (speed > 0)
-      f -= desc_.material.mu(role(p.body_a), role(p.body_b)) * fn * std::min(1.0, speed / set_.transition_velocity) * vt / speed;
+      f -= desc_.mu_between(p.body_a, p.body_b) * fn * std::min(1.0, speed / set_.transition_velocity) * vt / speed;
     return f;
   }
 

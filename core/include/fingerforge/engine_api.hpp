@@ -55,6 +55,13 @@ struct WorldDesc {
   double travel_m = 0.01;
   /// String-keyed engine settings from the scenario (engine.settings) and --engine-set.
   std::map<std::string, std::string> settings;
+
+  /// Coulomb μ of a contact between two body ids of core's contacts (−1, the ground plane,
+  /// counts as a fixture).
+  double mu_between(int body_a, int body_b) const {
+    auto role = [this](int id) { return id < 0 ? BodyRole::Fixture : bodies[id].role; };
+    return material.mu(role(body_a), role(body_b));
+  }
 };
 
 struct BodyState {

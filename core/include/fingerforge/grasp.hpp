@@ -71,9 +71,6 @@ struct GraspModel {
   Pose X_TFl_open, X_TFr_open, X_TG;
 };
 
-/// The field settings of a scenario's contact section.
-FieldSettings field_settings(const ContactSpec& c);
-
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh = nullptr);
 
 /// Runs grasps of one model on one engine. Thread-safe: run() may be called concurrently.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "fingerforge/pose.hpp"
+#include "fingerforge/solid_field.hpp"
 
 namespace ff {
 
@@ -44,10 +45,8 @@ struct FixtureSpec {
 
 /// Contact geometry (solid_field.hpp): the same for every solid of the scenario.
 struct ContactSpec {
-  double voxel_m = 0.0002;          ///< distance-field resolution
-  double sample_spacing_m = 0.001;  ///< surface samples at most this far apart
-  double interior_band_m = 0.002;   ///< depth inside a solid that its field resolves
-  int points_per_pair = 8;          ///< manifold points per touching pair (constraint engines)
+  FieldSettings field;      ///< voxel, sample spacing, interior band of every solid's field
+  int points_per_pair = 8;  ///< manifold points per touching pair (constraint engines)
 };
 
 struct MaterialSpec {
