@@ -124,6 +124,9 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   auto take_if_inside = [&](int i) {
     const SurfaceSample& smp = s.samples()[i];
     const Vec3 p_F = X_FS * smp.p_B;
+    // the coarse bound first: one array read against the fine field's eight (it is ≤ φ with a
+    // margin of a coarse voxel, far above the fine interpolation's error)
+    if (f.lower_bound(p_F) > 0) return;
     Vec3 g_F;
     const double phi = probe.phi_gradient(p_F, g_F);
     if (phi >= 0) return;
