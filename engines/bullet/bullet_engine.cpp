@@ -29,13 +29,17 @@ using namespace ff;
 struct Settings {
   int solver_iterations = 100;
   double erp = 0.2;
+  // share of last step's impulses the solver starts from: Bullet's default 0.85 left the peg
+  // in a 90° V-groove chattering between its flanks (the fingers never came to rest), 0 (no
+  // warm start) a pinched U-channel wall jittering off and on its finger; 0.5 holds both
+  double warmstarting_factor = 0.5;
   double coupling_gain = 50.0;
   double coupling_stiffness = 1e3;
   double coupling_damping = 20;
   bool split_impulse = true;
 
   static std::map<std::string, std::string> defaults() {
-    return {{"solver_iterations", "100"}, {"erp", "0.2"}, {"coupling_gain", "50"},
+    return {{"solver_iterations", "100"}, {"erp", "0.2"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
@@ -43,6 +47,7 @@ struct Settings {
       auto num = [&](double lo, double hi) { return setting_number(k, v, lo, hi); };
       if (k == "solver_iterations") solver_iterations = static_cast<int>(num(1, 10000));
       else if (k == "erp") erp = num(0, 1);
+      else if (k == "warmstarting_factor") warmstarting_factor = num(0, 1);
       else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
@@ -78,7 +83,9 @@ class BulletWorld final : public World {
     info.m_erp = set_.erp;
     info.m_erp2 = set_.erp;
     info.m_splitImpulse = set_.split_impulse;
-    info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+    // friction directions fixed per contact point (see inject_contacts), with warm starting
+    info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING | SOLVER_USE_WARMSTARTING;
+    info.m_warmstartingFactor = set_.warmstarting_factor;
     info.m_timeStep = d.time_step_s;
     // One solver group for the whole world: Bullet's islands come from its own broad phase,
     // which pairs nothing here, so split islands would separate bodies that core found touching.
@@ -245,40 +252,98 @@ class BulletWorld final : public World {
   static void pre_tick(btDynamicsWorld* w, btScalar) { static_cast<BulletWorld*>(w->getWorldUserInfo())->inject_contacts(); }
 
   void release_manifolds() {
-    for (btPersistentManifold* m : manifolds_) dispatcher_.releaseManifold(m);
-    manifolds_.clear();
+    for (const Slot& slot : slots_) dispatcher_.releaseManifold(slot.m);
+    slots_.clear();
+    active_.clear();
   }
 
   btRigidBody* rigid(int id) const { return id < 0 ? ground_ : bodies_[id]; }
 
+  // The Bullet manifold that holds points [4·chunk, 4·chunk + 4) of pair (a, b): kept from step
+  // to step, so that the solver can warm-start from the impulses of the last step.
+  btPersistentManifold* manifold(int a, int b, int chunk) {
+    for (Slot& slot : slots_)
+      if (slot.a == a && slot.b == b && slot.chunk == chunk) {
+        slot.used = true;
+        return slot.m;
+      }
+    slots_.push_back({a, b, chunk, dispatcher_.getNewManifold(rigid(a), rigid(b)), true});
+    return slots_.back().m;
+  }
+
   // Core's manifold for the poses at the start of this step, as Bullet manifolds of at most
   // MANIFOLD_CACHE_SIZE points (a pair with more gets several). A point's normal on B points
   // from B towards A; the point on A lies `depth` behind the one on B along it.
+  // Warm start: each new point takes the impulses (normal and both friction directions) of
+  // last step's point of its pair nearest to it on A, within kWarmStartMatch_m; the friction
+  // directions are a fixed basis of the normal (btPlaneSpace1), so that carried friction
+  // impulses keep their meaning. Bullet's own manifolds persist the same way; without it the
+  // sequential-impulse solver starts every step from zero, and a part pinched between two
+  // fingers jitters: a U-channel wall lost and regained contact with a finger step to step.
+  static constexpr double kWarmStartMatch_m = 0.0001;
   void inject_contacts() {
-    release_manifolds();
     points_.clear();
     if (!query_) return;
     for (std::size_t i = 0; i < bodies_.size(); ++i) X_WB_[i] = body_state(static_cast<int>(i)).X_WB;
     query_->find(X_WB_, true, points_);
-    btPersistentManifold* m = nullptr;
-    int last_a = -2, last_b = -2;
-    for (const ContactPoint& p : points_) {
-      btRigidBody *A = rigid(p.body_a), *B = rigid(p.body_b);
-      if (!m || p.body_a != last_a || p.body_b != last_b || m->getNumContacts() >= MANIFOLD_CACHE_SIZE) {
-        m = dispatcher_.getNewManifold(A, B);
-        manifolds_.push_back(m);
-        last_a = p.body_a;
-        last_b = p.body_b;
+    for (Slot& slot : slots_) slot.used = false;
+    active_.clear();
+    for (std::size_t begin = 0; begin < points_.size();) {
+      const int a = points_[begin].body_a, b = points_[begin].body_b;
+      std::size_t end = begin;
+      while (end < points_.size() && points_[end].body_a == a && points_[end].body_b == b) ++end;
+      btRigidBody *A = rigid(a), *B = rigid(b);
+      // last step's points of this pair, from all its manifolds: core's reduction may order the
+      // points differently from one step to the next
+      old_.clear();
+      for (const Slot& slot : slots_)
+        if (slot.a == a && slot.b == b) {
+          for (int k = 0; k < slot.m->getNumContacts(); ++k) old_.push_back(slot.m->getContactPoint(k));
+          slot.m->clearManifold();
+        }
+      for (std::size_t first = begin; first < end; first += MANIFOLD_CACHE_SIZE) {
+        btPersistentManifold* m = manifold(a, b, static_cast<int>((first - begin) / MANIFOLD_CACHE_SIZE));
+        active_.push_back(m);
+        for (std::size_t i = first; i < std::min(end, first + MANIFOLD_CACHE_SIZE); ++i) m->addManifoldPoint(manifold_point(points_[i], *A, *B), true);
       }
-      const btVector3 n = bt(p.n_W);
-      const btVector3 on_B = bt(Vec3(p.p_W + 0.5 * p.depth_m * p.n_W)), on_A = bt(Vec3(p.p_W - 0.5 * p.depth_m * p.n_W));
-      btManifoldPoint pt(A->getWorldTransform().invXform(on_A), B->getWorldTransform().invXform(on_B), n, -p.depth_m);
-      pt.m_positionWorldOnA = on_A;
-      pt.m_positionWorldOnB = on_B;
-      pt.m_combinedFriction = desc_.mu_between(p.body_a, p.body_b);
-      pt.m_combinedRestitution = desc_.material.restitution;
-      m->addManifoldPoint(pt, true);
+      begin = end;
     }
+    // pairs no longer touching
+    for (std::size_t i = 0; i < slots_.size();) {
+      if (slots_[i].used) {
+        ++i;
+        continue;
+      }
+      dispatcher_.releaseManifold(slots_[i].m);
+      slots_.erase(slots_.begin() + static_cast<std::ptrdiff_t>(i));
+    }
+  }
+
+  btManifoldPoint manifold_point(const ContactPoint& p, const btRigidBody& A, const btRigidBody& B) const {
+    const btVector3 n = bt(p.n_W);
+    const btVector3 on_B = bt(Vec3(p.p_W + 0.5 * p.depth_m * p.n_W)), on_A = bt(Vec3(p.p_W - 0.5 * p.depth_m * p.n_W));
+    btManifoldPoint pt(A.getWorldTransform().invXform(on_A), B.getWorldTransform().invXform(on_B), n, -p.depth_m);
+    pt.m_positionWorldOnA = on_A;
+    pt.m_positionWorldOnB = on_B;
+    pt.m_combinedFriction = desc_.mu_between(p.body_a, p.body_b);
+    pt.m_combinedRestitution = desc_.material.restitution;
+    btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
+    pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    const btManifoldPoint* near = nullptr;
+    btScalar best = kWarmStartMatch_m * kWarmStartMatch_m;
+    for (const btManifoldPoint& o : old_) {
+      const btScalar d2 = (o.m_localPointA - pt.m_localPointA).length2();
+      if (d2 < best) {
+        best = d2;
+        near = &o;
+      }
+    }
+    if (near && near->m_normalWorldOnB.dot(n) > 0.999) {  // the same contact, facing the same way
+      pt.m_appliedImpulse = near->m_appliedImpulse;
+      pt.m_appliedImpulseLateral1 = near->m_appliedImpulseLateral1;
+      pt.m_appliedImpulseLateral2 = near->m_appliedImpulseLateral2;
+    }
+    return pt;
   }
 
   // The forces of the step just taken, from the impulses Bullet applied at core's points (in
@@ -286,7 +351,7 @@ class BulletWorld final : public World {
   void read_contacts() {
     contacts_.clear();
     const double dt = desc_.time_step_s;
-    for (const btPersistentManifold* pm : manifolds_) {
+    for (const btPersistentManifold* pm : active_) {
       const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
       for (int k = 0; k < pm->getNumContacts(); ++k) {
         const btManifoldPoint& p = pm->getContactPoint(k);
@@ -314,7 +379,14 @@ class BulletWorld final : public World {
   btEmptyShape empty_;  // every body's shape: collision is core's
   btRigidBody* ground_ = nullptr;
   std::unique_ptr<ContactQuery> query_;
-  std::vector<btPersistentManifold*> manifolds_;
+  struct Slot {
+    int a, b, chunk;
+    btPersistentManifold* m;
+    bool used;
+  };
+  std::vector<Slot> slots_;                   // the manifolds kept across steps
+  std::vector<btPersistentManifold*> active_;  // this step's, in core's order
+  std::vector<btManifoldPoint> old_;          // scratch of inject_contacts
   std::vector<Pose> X_WB_;
   std::vector<ContactPoint> points_;
   std::vector<std::unique_ptr<btDefaultMotionState>> motion_;
