@@ -5,6 +5,7 @@
 #include "fingerforge/field_contacts.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "fingerforge/contact_reduction.hpp"
@@ -52,7 +53,15 @@ class FieldContactQuery final : public ContactQuery {
   void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) override;
 
  private:
-  void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB);
+  // The samples of one body that were within kMargin of the other's field when `near` was
+  // listed, with the relative pose then: while neither body has moved by more than
+  // kMargin / kLipschitz relative to the other, no other sample can have reached the field.
+  struct NearList {
+    bool valid = false;
+    Pose X_FS = Pose::Identity();
+    std::vector<int> near;
+  };
+  void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
   void emit(int a, int b, const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out);
 
@@ -62,6 +71,7 @@ class FieldContactQuery final : public ContactQuery {
   std::vector<int> stack_;
   std::vector<double> dist_;
   std::vector<std::size_t> picked_;
+  std::vector<NearList> near_;  // two per pair: a's samples in b's field, b's in a's
 };
 
 class FieldContactModel final : public ContactModel {
@@ -90,6 +100,7 @@ FieldContactQuery::FieldContactQuery(const FieldContactModel& m) : model_(m) {
   probes_.resize(m.bodies.size());
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
     if (m.bodies[i].field) probes_[i].emplace(*m.bodies[i].field);
+  near_.resize(2 * m.pairs.size());
 }
 
 void FieldContactQuery::find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) {
@@ -101,35 +112,49 @@ void FieldContactQuery::find(const std::vector<Pose>& X_WB, bool manifold, std::
       collect_ground(j, X_WB[j]);
       emit(j, -1, X_WB, manifold, out);
     }
-  for (const auto& [a, b] : model_.pairs) {
+  for (std::size_t p = 0; p < model_.pairs.size(); ++p) {
+    const auto [a, b] = model_.pairs[p];
     cand_.clear();
-    collect(a, b, 0, X_WB);
-    collect(b, a, 1, X_WB);
+    collect(a, b, 0, X_WB, near_[2 * p]);
+    collect(b, a, 1, X_WB, near_[2 * p + 1]);
     emit(a, b, X_WB, manifold, out);
   }
 }
 
-// The samples of body s inside the field of body f: the tree's nodes whose sphere cannot
-// reach f's field (by its coarse lower bound) are skipped with everything under them.
-void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB) {
+// How far any sample of a solid whose samples lie within r of its origin moves between
+// poses X0 and X: |Δt| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the
+// rotation θ between them.
+double motion_bound(const Pose& X0, const Pose& X, double r) {
+  const double tr = (X0.linear().transpose() * X.linear()).trace();
+  return (X.translation() - X0.translation()).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * r;
+}
+
+// The samples of body s inside the field of body f. Which samples can be inside is known from
+// the last full walk while the bodies have moved little relative to each other (NearList):
+// the fine field's trilinear interpolant changes by at most kLipschitz per metre (each partial
+// derivative is a blend of neighbouring voxel differences, each at most one voxel for a
+// distance field), so a sample that was kMargin or more outside cannot be inside before one
+// body has moved kMargin / kLipschitz. A full walk skips the tree's nodes whose sphere cannot
+// come within kMargin of f (by its coarse lower bound) and lists the samples within it.
+// Either way every sample that is inside is found and the result is that of a full walk:
+// the list only saves the walk and the probes of samples far from the surface.
+constexpr double kLipschitz = 2.0;  // ≥ √3, the interpolant's bound
+
+void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list) {
   const SolidField& s = *model_.bodies[s_body].field;
   const SolidField& f = *model_.bodies[f_body].field;
   SolidField::Probe& probe = *probes_[f_body];
   SolidField::Probe& own_probe = *probes_[s_body];
   const Pose X_FS = X_WB[f_body].inverse() * X_WB[s_body];
-  const double min_depth = 0.1 * f.settings().voxel_m;
+  const double voxel = f.settings().voxel_m;
+  const double min_depth = 0.1 * voxel;
+  // one voxel: within the fine band's 3 outside, so "within the margin" is a real distance
+  const double margin = voxel;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
-  auto cannot_reach = [&](const SampleNode& n) { return f.lower_bound(X_FS * n.centre_B) > n.radius_m; };
-  auto take_if_inside = [&](int i) {
-    const SurfaceSample& smp = s.samples()[i];
-    const Vec3 p_F = X_FS * smp.p_B;
-    // the coarse bound first: one array read against the fine field's eight (it is ≤ φ with a
-    // margin of a coarse voxel, far above the fine interpolation's error)
-    if (f.lower_bound(p_F) > 0) return;
-    Vec3 g_F;
-    const double phi = probe.phi_gradient(p_F, g_F);
+  auto take_if_inside = [&](int i, double phi, const Vec3& p_F, const Vec3& g_F) {
     if (phi >= 0) return;
+    const SurfaceSample& smp = s.samples()[i];
     const Vec3 own_F = -(X_FS.linear() * smp.n_B);
     const double len = g_F.norm();
     bool field = false;
@@ -144,7 +169,32 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
     cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
   };
-  s.for_each_sample(cannot_reach, take_if_inside, stack_);
+  Vec3 g_F;
+  if (list.valid && kLipschitz * motion_bound(list.X_FS, X_FS, s.sample_radius_m()) < margin) {
+    for (int i : list.near) {
+      const Vec3 p_F = X_FS * s.samples()[i].p_B;
+      const double phi = probe.phi_gradient(p_F, g_F);
+      take_if_inside(i, phi, p_F, g_F);
+    }
+    return;
+  }
+  list.valid = true;
+  list.X_FS = X_FS;
+  list.near.clear();
+  // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
+  // interpolant is above the margin
+  const double reach = margin + voxel;
+  auto cannot_reach = [&](const SampleNode& n) { return f.lower_bound(X_FS * n.centre_B) > n.radius_m + reach; };
+  auto probe_sample = [&](int i) {
+    const Vec3 p_F = X_FS * s.samples()[i].p_B;
+    // the coarse bound first: one array read against the fine field's eight
+    if (f.lower_bound(p_F) > reach) return;
+    const double phi = probe.phi_gradient(p_F, g_F);
+    if (phi >= margin) return;
+    list.near.push_back(i);
+    take_if_inside(i, phi, p_F, g_F);
+  };
+  s.for_each_sample(cannot_reach, probe_sample, stack_);
 }
 
 void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {

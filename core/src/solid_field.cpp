@@ -31,15 +31,32 @@ struct SolidField::Probe::Impl {
     const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
     return openvdb::tools::BoxSampler::sample(acc, ijk);
   }
+  // The 8 voxel values of the cell at c. When the cell lies within one leaf (7 in 8 per axis)
+  // they are read from the leaf's buffer directly, past the accessor's per-value tree lookup;
+  // the values are the same either way.
+  void corners(const openvdb::Coord& c, double v[2][2][2]) {
+    using Leaf = openvdb::FloatGrid::TreeType::LeafNodeType;
+    constexpr int kMask = Leaf::DIM - 1;
+    if ((c.x() & kMask) < kMask && (c.y() & kMask) < kMask && (c.z() & kMask) < kMask)
+      if (const Leaf* leaf = acc.probeConstLeaf(c)) {
+        const float* d = leaf->buffer().data() + Leaf::coordToOffset(c);
+        constexpr int sx = 1 << (2 * Leaf::LOG2DIM), sy = 1 << Leaf::LOG2DIM;
+        for (int i = 0; i < 2; ++i)
+          for (int j = 0; j < 2; ++j)
+            for (int k = 0; k < 2; ++k) v[i][j][k] = d[i * sx + j * sy + k];
+        return;
+      }
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) v[i][j][k] = acc.getValue(c.offsetBy(i, j, k));
+  }
   // The trilinear interpolant and its own gradient, from the 8 voxels of p's cell.
   double sample_with_gradient(const Vec3& p, Vec3& g) {
     const Vec3 q = p * inv_voxel;
     const openvdb::Coord c(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z())));
     const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
     double v[2][2][2];
-    for (int i = 0; i < 2; ++i)
-      for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) v[i][j][k] = acc.getValue(c.offsetBy(i, j, k));
+    corners(c, v);
     auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
     double yz[2][2];  // interpolated along x, indexed by y, z
     for (int a = 0; a < 2; ++a)
@@ -257,6 +274,7 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
   f->samples_ = surface_samples(mesh, set.sample_spacing_m);
   if (f->samples_.empty()) throw InputError("contact geometry: the mesh has no triangle of non-zero area");
   mark_edge_samples(mesh, std::max(set.sample_spacing_m, 5 * set.voxel_m), f->samples_);
+  for (const SurfaceSample& smp : f->samples_) f->sample_radius_m_ = std::max(f->sample_radius_m_, smp.p_B.norm());
   f->nodes_.reserve(2 * f->samples_.size() / kLeaf + 2);
   build_tree(f->samples_, 0, static_cast<int>(f->samples_.size()), f->nodes_);
   return f;
