@@ -9,6 +9,8 @@
 //   fingerforge-bench overhead  the whole protocol against the engine stepping the same world alone
 //   fingerforge-bench parallel  a 200-grasp batch on 2 threads against 1
 //   fingerforge-bench meshsize  time per grasp against the object's triangle count
+//   fingerforge-bench bare      the speed target's ratio: a perturbed bracket IFM grasp on ODE
+//                               against the same protocol on bare ODE with a box pinch
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -20,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "bare_ode.hpp"
 #include "fingerforge/finger_design.hpp"
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/grasp_sets.hpp"
@@ -256,6 +259,38 @@ int bench_overhead(int repeats) {
   return 0;
 }
 
+// Side by side in one process, alternating so that a load change hits both: n grasps of the
+// protocol on bare ODE (bare_ode.cpp) and n perturbed bracket grasps with IFM fingers on the
+// ode plugin, one thread. Target (issue 16): framework / bare ≤ 1.5.
+int bench_bare(int n) {
+  Scenario s = load_scenario(scenario_file("bracket"));
+  const TriMesh object = load_solid(s.object.mesh, "object");
+  s.quality.evaluation.grasps = n;
+  const auto engine = Registry::global().create<Engine>(PluginKind::Engine, "ode");
+  const GraspSimulator sim = make_sim(*engine, s, object, true);
+  sim.nominal_record();
+  const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
+  std::vector<double> bare, framework;
+  long bare_steps = 0, framework_steps = 0;
+  double lifted = 0;
+  for (int i = 0; i < n; ++i) {
+    const bench::BareGrasp b = bench::bare_ode_box_pinch();
+    bare.push_back(b.wall_ms);
+    bare_steps = b.steps;
+    lifted = b.object_lifted_m;
+    const GraspRecord r = sim.run(grasps[i].X_OT);
+    framework.push_back(r.wall_ms);
+    framework_steps += r.steps;
+  }
+  std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
+  std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
+              bare_steps, lifted * 1e3);
+  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
+              p90(framework), framework_steps / n);
+  std::printf("ratio (median / median): %.2f   target <= 1.5\n", median(framework) / median(bare));
+  return 0;
+}
+
 int bench_parallel(int n) {
   Scenario s = load_scenario(scenario_file("bracket"));
   const TriMesh object = load_solid(s.object.mesh, "object");
@@ -346,6 +381,8 @@ int main(int argc, char** argv) {
     if (what == "parallel" || what == "all") bench_parallel(200);
     if (what == "all") std::printf("\n");
     if (what == "meshsize" || what == "all") bench_meshsize(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "bare" || what == "all") bench_bare(20);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fingerforge-bench: %s\n", e.what());
     return 1;

@@ -366,7 +366,9 @@ TEST(Cli, DesignKilledAndResumedEndsLikeAnUninterruptedRun) {
   int pid = 0;
   ASSERT_EQ(fscanf(p, "%d", &pid), 1);
   pclose(p);
-  for (int i = 0; i < 600 && journal_lines(killed) < 3; ++i) usleep(50000);
+  // Poll until three evaluations are journaled, however long a loaded machine takes (this is
+  // not a timing test: CI under ctest -j2 took > 30 s for one evaluation); 10 min at most.
+  for (int i = 0; i < 12000 && journal_lines(killed) < 3 && kill(pid, 0) == 0; ++i) usleep(50000);
   ASSERT_GE(journal_lines(killed), 3) << "the run did not get going";
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   usleep(200000);

@@ -1,0 +1,15 @@
+// The grasp protocol on bare ODE with a box pinch (bare_ode.cpp): the bench's reference row.
+#pragma once
+
+namespace ff::bench {
+
+struct BareGrasp {
+  double wall_ms = 0;
+  long steps = 0;
+  double object_lifted_m = 0;  ///< how far the cube rose: ≈ the lift (50 mm) when it was held
+};
+
+/// One grasp, world built and destroyed inside the timing (as the framework's grasps are).
+BareGrasp bare_ode_box_pinch();
+
+}  // namespace ff::bench
