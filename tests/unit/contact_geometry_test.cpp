@@ -181,3 +181,50 @@ TEST(FieldContacts, SphereAndCylinderOnAPlaneGiveTheAnalyticNormalAndDepth) {
     }
   }
 }
+
+// A query reused step after step (it keeps near lists of the samples close to the other field,
+// field_contacts.cpp) returns exactly what a fresh query returns at every pose: a cylinder
+// pressed into a slab wanders in steps of 0.005–0.05 mm and 0.005–0.05° (a held part, and one
+// sliding) and, every 40 steps, jumps 2 mm (the lists must be rebuilt).
+TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
+  WorldDesc d;
+  BodyDesc slab;
+  slab.role = BodyRole::Fixture;
+  slab.dynamic = false;
+  d.bodies.push_back(slab);
+  BodyDesc o;
+  o.role = BodyRole::Object;
+  d.bodies.push_back(o);
+  const auto model = contact_model_for(
+      d, {cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{}),
+          cached_solid_field(make_cylinder_mesh(0.01, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
+                             FieldSettings{})});
+  auto reused = model->make_query();
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Pose X_WO = make_pose(Vec3(0, 0, 0.01 - 0.0002), Vec3::Zero());
+  int compared = 0, touching = 0;
+  for (int step = 0; step < 400; ++step) {
+    const double scale = step % 2 ? 5e-5 : 5e-6;  // m and rad per step, alternating
+    Pose dX = make_pose(scale * Vec3(u(rng), u(rng), 0.2 * u(rng)), scale * Vec3(u(rng), u(rng), u(rng)));
+    if (step % 40 == 39) dX.translation().x() += 0.002;
+    X_WO = X_WO * dX;
+    if (X_WO.translation().x() > 0.01) X_WO.translation().x() -= 0.02;
+    // keep it pressed 0.1–0.3 mm into the slab
+    X_WO.translation().z() = std::clamp(X_WO.translation().z(), 0.0097, 0.0099);
+    const std::vector<Pose> X_WB = {Pose::Identity(), X_WO};
+    std::vector<ContactPoint> a, b;
+    reused->find(X_WB, false, a);
+    model->make_query()->find(X_WB, false, b);
+    ASSERT_EQ(a.size(), b.size()) << "step " << step;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
+      ASSERT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
+      ASSERT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
+    }
+    ++compared;
+    touching += !a.empty();
+  }
+  EXPECT_EQ(compared, 400);
+  EXPECT_GE(touching, 390);  // the comparison is of real contacts, not of empty lists
+}
