@@ -53,9 +53,9 @@ class FieldContactQuery final : public ContactQuery {
   void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) override;
 
  private:
-  // The samples of one body that were within kMargin of the other's field when `near` was
-  // listed, with the relative pose then: while neither body has moved by more than
-  // kMargin / kLipschitz relative to the other, no other sample can have reached the field.
+  // The samples of one body that were within kMarginVoxels of the other's field when `near`
+  // was listed, with the relative pose then: while the bodies have moved less than that
+  // margin / kLipschitz relative to each other, no other sample can have reached the field.
   struct NearList {
     bool valid = false;
     Pose X_FS = Pose::Identity();
@@ -133,12 +133,15 @@ double motion_bound(const Pose& X0, const Pose& X, double r) {
 // the last full walk while the bodies have moved little relative to each other (NearList):
 // the fine field's trilinear interpolant changes by at most kLipschitz per metre (each partial
 // derivative is a blend of neighbouring voxel differences, each at most one voxel for a
-// distance field), so a sample that was kMargin or more outside cannot be inside before one
-// body has moved kMargin / kLipschitz. A full walk skips the tree's nodes whose sphere cannot
-// come within kMargin of f (by its coarse lower bound) and lists the samples within it.
+// distance field), so a sample that was the margin or more outside cannot be inside before
+// one body has moved margin / kLipschitz. A full walk skips the tree's nodes whose sphere
+// cannot come within the margin of f (by its coarse lower bound) and lists the samples within it.
 // Either way every sample that is inside is found and the result is that of a full walk:
 // the list only saves the walk and the probes of samples far from the surface.
 constexpr double kLipschitz = 2.0;  // ≥ √3, the interpolant's bound
+// The margin, in fine voxels: within the fine band's 3 outside, so "within the margin" is a
+// real distance and not the band's background value.
+constexpr double kMarginVoxels = 1.0;
 
 void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list) {
   const SolidField& s = *model_.bodies[s_body].field;
@@ -148,8 +151,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   const Pose X_FS = X_WB[f_body].inverse() * X_WB[s_body];
   const double voxel = f.settings().voxel_m;
   const double min_depth = 0.1 * voxel;
-  // one voxel: within the fine band's 3 outside, so "within the margin" is a real distance
-  const double margin = voxel;
+  const double margin = kMarginVoxels * voxel;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
   auto take_if_inside = [&](int i, double phi, const Vec3& p_F, const Vec3& g_F) {
