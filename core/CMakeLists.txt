@@ -13,6 +13,7 @@ add_library(fingerforge SHARED
   src/solid_field.cpp
   src/field_contacts.cpp
   src/fingers.cpp
+  src/clearance.cpp
   src/grasp.cpp
   src/grasp_sets.cpp
   src/printability.cpp
@@ -31,7 +32,7 @@ target_include_directories(fingerforge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(fingerforge
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp urdfdom::urdfdom_model TBB::tbb qhull_r nlohmann_json::nlohmann_json OpenVDB::openvdb ${CMAKE_DL_LIBS})
+  PRIVATE yaml-cpp urdfdom::urdfdom_model TBB::tbb qhull_r nlohmann_json::nlohmann_json OpenVDB::openvdb fcl ${CMAKE_DL_LIBS})
 target_compile_definitions(fingerforge PRIVATE
   FF_PLUGIN_BUILD_DIR="${FF_PLUGIN_BUILD_DIR}" FF_PLUGIN_INSTALL_DIR="${FF_PLUGIN_INSTALL_DIR}")
 set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)

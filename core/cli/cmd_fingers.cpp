@@ -36,6 +36,17 @@ nlohmann::json finger_pair_json(const GeneratedFingers& g, const Scenario& s) {
         // The finger is bolted on at its back end: the plane z_F = mount_z, normal −z_F.
         {"mount", {{"plane_z_mm", mount_z * kMToMm}, {"normal", {0, 0, -1}}, {"X_TF_open", pose_json(X_TF_open(s, side))}}},
     };
+    if (g.clearance) {
+      const FingerClearance& c = side == Side::Left ? g.clearance->left : g.clearance->right;
+      fingers[to_string(side)]["closed_clearance"] = {
+          {"distance_mm", c.distance_m * kMToMm},
+          {"intersects", c.intersects},
+          {"overlap_mm", c.overlap_m * kMToMm},
+          {"play_mm", c.play_m ? nlohmann::json(*c.play_m * kMToMm) : nlohmann::json(nullptr)},
+          {"p_TO_nearest_mm", mm3(c.p_TO_nearest)},
+          {"p_TF_nearest_mm", mm3(c.p_TF_nearest)},
+      };
+    }
   }
   return {{"method", g.pair.method},
           {"parameters", g.pair.params},
@@ -43,6 +54,10 @@ nlohmann::json finger_pair_json(const GeneratedFingers& g, const Scenario& s) {
           {"frame", "finger frame: inner face x=0, body x<0, tip z=0, mount at z=-length (docs/frames.md)"},
           {"tcp_depth_mm", g.pair.tcp_depth_m * kMToMm},
           {"min_wall_required_mm", s.fingers.min_wall_m * kMToMm},
+          {"closed_pose", g.clearance ? nlohmann::json{{"travel_mm", g.clearance->travel_m * kMToMm},
+                                                       {"X_TO", pose_json(g.clearance->X_TO)},
+                                                       {"measured_by", "FCL exact mesh distance (OBBRSS trees)"}}
+                                      : nlohmann::json(nullptr)},
           {"fingers", fingers}};
 }
 

@@ -114,6 +114,7 @@ GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s,
     if (!problems.empty())
       throw InvalidDesign(std::string(to_string(side)) + " finger (" + g.pair.description + ") is not printable: " + problems);
   }
+  g.clearance = closed_clearance(s, object, g.pair);
   return g;
 }
 

@@ -42,4 +42,10 @@ Pose X_TF_open(const Scenario& s, Side side) {
   return X;
 }
 
+Pose X_TF_closed(const Scenario& s, Side side, double travel_m) {
+  Pose X_FFc = Pose::Identity();  // fingers close along their own +x_F
+  X_FFc.translation() = Vec3(travel_m, 0, 0);
+  return X_TF_open(s, side) * X_FFc;
+}
+
 }  // namespace ff

@@ -2,9 +2,11 @@
 // generator plugin, resolves the values against its declared parameters, generates, and
 // runs the printability checks on both fingers.
 #pragma once
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "fingerforge/clearance.hpp"
 #include "fingerforge/fingers_api.hpp"
 #include "fingerforge/printability.hpp"
 #include "fingerforge/registry.hpp"
@@ -38,10 +40,13 @@ FingerMethod load_finger_method(const Registry& registry, const Scenario& s, con
 struct GeneratedFingers {
   FingerPair pair;
   PrintCheck left_check, right_check;
+  /// Measured (FCL) at the pair's closed pose, when its method defines one (IFM).
+  std::optional<PairClearance> clearance;
 };
 
-/// Generates and checks a pair. InvalidDesign when the generator refuses or a finger fails
-/// the printability checks (the message says which finger and what).
+/// Generates and checks a pair, and measures its clearance at its closed pose. InvalidDesign
+/// when the generator refuses or a finger fails the printability checks (the message says
+/// which finger and what).
 GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s, const TriMesh& object,
                                   const ParamValues& values);
 

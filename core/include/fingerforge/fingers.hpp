@@ -4,6 +4,7 @@
 // TCP frame shifted along −x_T; the right finger's is rotated by π about z_T and shifted along
 // +x_T, so both fingers close along their own +x_F.
 #pragma once
+#include <limits>
 #include <map>
 #include <string>
 
@@ -24,6 +25,12 @@ struct FingerPair {
   /// where it is bolted to the gripper's jaw. The TCP lies tcp_depth in front of the tips.
   double mount_z_left_m = 0, mount_z_right_m = 0;
   double tcp_depth_m = 0;
+  /// The pose the pair was made to hold the object in, for a method that defines one (IFM:
+  /// the imprint pose): each finger closed by closed_travel_m from open, the object moved from
+  /// its nominal grasp pose by closed_shift_x_T_m along x_T (centred between the coupled
+  /// fingers). NaN travel: the method defines no such pose (PFO fingers touch where they touch).
+  double closed_travel_m = std::numeric_limits<double>::quiet_NaN();
+  double closed_shift_x_T_m = 0;
   const TriMesh& mesh(Side s) const { return s == Side::Left ? left : right; }
 };
 
@@ -33,6 +40,8 @@ FingerPair base_fingers(const Scenario& s);
 TriMesh finger_shape_mesh(const FingerShape& shape);
 /// Pose of a finger frame in the TCP frame with the gripper fully open.
 Pose X_TF_open(const Scenario& s, Side side);
+/// Pose of a finger frame in the TCP frame with the finger closed by travel_m from open.
+Pose X_TF_closed(const Scenario& s, Side side, double travel_m);
 /// Fills mount planes and TCP depth of a pair from its meshes and the scenario.
 void set_mounts(FingerPair& pair, const Scenario& s);
 

@@ -11,7 +11,8 @@
 #pragma once
 #include <cstdint>
 
-#define FINGERFORGE_PLUGIN_API_VERSION 1u
+// 2: FingerPair carries the pose a pair was made to hold the object in (closed_travel_m).
+#define FINGERFORGE_PLUGIN_API_VERSION 2u
 #define FINGERFORGE_PLUGIN_ENTRY_NAME "fingerforge_plugin"
 
 extern "C" {

@@ -69,6 +69,8 @@ class IfmImprint final : public ff::FingerGenerator {
       throw ff::InvalidDesign("the imprint pose needs " + std::to_string(travel * 2e3) + " mm of stroke; the gripper has " +
                               std::to_string(s.gripper.stroke_m * 1e3) + " mm");
     ff::FingerPair pair;
+    pair.closed_travel_m = travel;
+    pair.closed_shift_x_T_m = centre - sides[0].contact;  // the left finger's +x_F is +x_T
     for (Side& sd : sides) {
       ff::ifm::ImprintParams ps = p;
       ps.front_cut = v.at(sd.side == ff::Side::Left ? "cut_left" : "cut_right") >= 0.5;
