@@ -27,8 +27,14 @@ namespace {
 using namespace ff;
 
 struct Settings {
-  int solver_iterations = 100;
-  double erp = 0.2;
+  // 500 iterations at ERP 0.1: with 100 at 0.2, 46 of the bracket's 130 alignment grasps (PFO,
+  // every 10th) ended with fingers that never came to rest (the part wedged between fingers and
+  // fixture, its support changing step to step: the iterations had not converged), and ODE and
+  // Bullet agreed on 46 % of outcomes; 300 at 0.1: 6 and 78.5 %; 500 at 0.1: 3 and 83.8 %, at
+  // 1.3× the time of 300 (ERP 0.05 or speculative contacts did not do better; split impulse for
+  // every penetration and speculative points both made the incline's block slide too slowly)
+  int solver_iterations = 500;
+  double erp = 0.1;
   // share of last step's impulses the solver starts from: Bullet's default 0.85 left the peg
   // in a 90° V-groove chattering between its flanks (the fingers never came to rest), 0 (no
   // warm start) a pinched U-channel wall jittering off and on its finger; 0.5 holds both
@@ -39,7 +45,7 @@ struct Settings {
   bool split_impulse = true;
 
   static std::map<std::string, std::string> defaults() {
-    return {{"solver_iterations", "100"}, {"erp", "0.2"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
+    return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
