@@ -29,8 +29,9 @@ std::shared_ptr<Bvh> bvh_of(const TriMesh& m) {
 // The object fixed, one finger movable along its closing axis: each mesh's tree is built once.
 class FingerAgainstObject {
  public:
-  FingerAgainstObject(const TriMesh& object, const Pose& X_TO, const TriMesh& finger, const Scenario& s, Side side)
-      : object_(bvh_of(object), fcl::Transform3d(X_TO.matrix())), finger_(bvh_of(finger)), s_(s), side_(side) {}
+  FingerAgainstObject(const std::shared_ptr<Bvh>& object, const Pose& X_TO, const TriMesh& finger, const Scenario& s,
+                      Side side)
+      : object_(object, fcl::Transform3d(X_TO.matrix())), finger_(bvh_of(finger)), s_(s), side_(side) {}
 
   bool collides_at(double travel_m) {
     finger_.setTransform(fcl::Transform3d(X_TF_closed(s_, side_, travel_m).matrix()));
@@ -88,8 +89,9 @@ std::optional<PairClearance> closed_clearance(const Scenario& s, const TriMesh& 
   pc.X_TO.pretranslate(Vec3(pair.closed_shift_x_T_m, 0, 0));
   // A finger can close at most to the fully closed gripper: half the stroke from open.
   const double max_travel_m = std::max(pc.travel_m, s.gripper.stroke_m / 2);
-  pc.left = FingerAgainstObject(object, pc.X_TO, pair.left, s, Side::Left).measure(pc.travel_m, max_travel_m);
-  pc.right = FingerAgainstObject(object, pc.X_TO, pair.right, s, Side::Right).measure(pc.travel_m, max_travel_m);
+  const std::shared_ptr<Bvh> object_bvh = bvh_of(object);  // one tree for both fingers
+  pc.left = FingerAgainstObject(object_bvh, pc.X_TO, pair.left, s, Side::Left).measure(pc.travel_m, max_travel_m);
+  pc.right = FingerAgainstObject(object_bvh, pc.X_TO, pair.right, s, Side::Right).measure(pc.travel_m, max_travel_m);
   return pc;
 }
 
