@@ -54,6 +54,20 @@ find_package(OpenVDB REQUIRED)
 # against (its fcl.pc forces C++11: the CMake config instead).
 find_package(fcl CONFIG REQUIRED)
 find_program(OPENSCAD_EXECUTABLE openscad)
+# Open MPI (libopenmpi-dev, openmpi-bin): grasp batches shared out over ranks under mpirun
+# (core/cli/mpi_run.cpp). Optional: without it the program runs on threads only.
+option(FF_WITH_MPI "Build MPI support into the fingerforge program when MPI is found" ON)
+if(FF_WITH_MPI)
+  enable_language(C)  # FindMPI probes through the C wrapper compiler
+  find_package(MPI COMPONENTS C)
+endif()
+# What built this program, written into shard files (merge refuses shards of another build).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+  OUTPUT_VARIABLE FF_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE _ff_git)
+if(NOT _ff_git EQUAL 0)
+  set(FF_GIT_COMMIT "nogit")
+endif()
+set(FF_BUILD_ID "${PROJECT_VERSION}-${FF_GIT_COMMIT}-${CMAKE_CXX_COMPILER_ID}${CMAKE_CXX_COMPILER_VERSION}-${CMAKE_BUILD_TYPE}")
 
 # A plugin is a MODULE library placed in the plugin folder.
 function(ff_add_plugin target)

@@ -14,6 +14,7 @@ packages=(
   libfcl-dev libccd-dev libnlopt-cxx-dev liburdfdom-dev libqhull-dev
   libyaml-cpp-dev nlohmann-json3-dev libtbb-dev libcli11-dev
   libgtest-dev libbenchmark-dev libcgal-dev libopenvdb-dev libboost-iostreams-dev
+  libopenmpi-dev openmpi-bin
   openscad admesh xvfb xauth librsvg2-bin time
 )
 

@@ -15,6 +15,8 @@ add_library(fingerforge SHARED
   src/fingers.cpp
   src/clearance.cpp
   src/grasp.cpp
+  src/batch_runner.cpp
+  src/record_io.cpp
   src/grasp_sets.cpp
   src/printability.cpp
   src/finger_design.cpp
@@ -39,7 +41,12 @@ set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 install(TARGETS fingerforge LIBRARY DESTINATION lib)
 install(DIRECTORY include/fingerforge DESTINATION include)
 
-add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp)
+add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp)
 set_target_properties(fingerforge-cli PROPERTIES OUTPUT_NAME fingerforge RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fingerforge-cli PRIVATE fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
+target_compile_definitions(fingerforge-cli PRIVATE FF_BUILD_ID="${FF_BUILD_ID}")
+if(MPI_C_FOUND)
+  target_link_libraries(fingerforge-cli PRIVATE MPI::MPI_C)
+  target_compile_definitions(fingerforge-cli PRIVATE FF_WITH_MPI=1)
+endif()
 install(TARGETS fingerforge-cli RUNTIME DESTINATION bin)

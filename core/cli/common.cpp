@@ -6,6 +6,7 @@
 namespace ff::cli {
 
 Verbosity g_verbosity = Verbosity::Normal;
+std::string g_program = "fingerforge";
 
 void log(const std::string& line) {
   if (g_verbosity != Verbosity::Quiet) std::cerr << line << '\n';
@@ -18,10 +19,10 @@ int guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const InputError& e) {
-    std::cerr << "fingerforge: error: " << e.what() << '\n';
+    std::cerr << g_program << ": error: " << e.what() << '\n';
     return kExitInput;
   } catch (const std::exception& e) {
-    std::cerr << "fingerforge: error: " << e.what() << '\n';
+    std::cerr << g_program << ": error: " << e.what() << '\n';
     return kExitRuntime;
   }
 }

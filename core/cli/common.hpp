@@ -13,6 +13,8 @@ namespace ff::cli {
 
 enum class Verbosity { Quiet, Normal, Verbose };
 extern Verbosity g_verbosity;
+/// Starts every error message ("fingerforge", or "fingerforge rank 2" under MPI).
+extern std::string g_program;
 
 /// A line on stderr unless --quiet.
 void log(const std::string& line);

@@ -83,6 +83,7 @@ std::string svg_plot(const std::string& title, const std::vector<Panel>& panels,
 
 std::string write_svg_and_png(const std::string& path, const std::string& svg) {
   write_file_atomic(path, svg);
+  if (!writes_outputs()) return "";
   const ProcessResult which = run_process({"sh", "-c", "command -v rsvg-convert"}, 10);
   if (which.exit_code != 0) return "";
   const std::filesystem::path png = std::filesystem::path(path).replace_extension(".png");

@@ -8,7 +8,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "fingerforge/batch_runner.hpp"
 #include "fingerforge/error.hpp"
+#include "fingerforge/mesh_io.hpp"
 
 namespace ff {
 
@@ -64,6 +66,7 @@ JournalEntry entry_from(const nlohmann::json& j) {
 
 Journal::Journal(const std::filesystem::path& file, bool resume) : file_(file) {
   if (!resume) {
+    if (!writes_outputs()) return;
     std::error_code ec;
     std::filesystem::remove(file_, ec);
     return;
@@ -90,6 +93,7 @@ Journal::Journal(const std::filesystem::path& file, bool resume) : file_(file) {
     kept += line + "\n";
   }
   // Rewrite without a torn tail so that appends start on a fresh line.
+  if (!writes_outputs()) return;
   const std::filesystem::path tmp = file_.string() + ".tmp";
   { std::ofstream(tmp, std::ios::binary) << kept; }
   std::filesystem::rename(tmp, file_);
@@ -102,6 +106,10 @@ const JournalEntry* Journal::find(const std::vector<double>& x) const {
 }
 
 void Journal::append(const JournalEntry& e) {
+  if (!writes_outputs()) {
+    entries_.push_back(e);
+    return;
+  }
   const std::string line = entry_json(e).dump() + "\n";
   const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd < 0) throw RuntimeError(file_.string() + ": cannot open the journal for writing");
@@ -147,6 +155,8 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
                         const DesignSettings& settings, const DesignEvaluator& evaluate, Journal& journal,
                         const std::function<void(const JournalEntry&, const JournalEntry&, bool)>& progress) {
   struct BudgetSpent {};
+  struct TimeSpent {};
+  const auto t_start = std::chrono::steady_clock::now();
   DesignResult r;
   std::optional<JournalEntry> best;
   const int initial = static_cast<int>(journal.entries().size());
@@ -164,6 +174,10 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
       }
     } else {
       if (static_cast<int>(journal.entries().size()) >= settings.budget) throw BudgetSpent{};
+      // The wall-time limit is checked here, not inside the optimizer, and through agreed():
+      // processes that run one design together (MPI ranks) must stop at the same evaluation.
+      const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+      if (settings.max_time_s > 0 && agreed(elapsed_s > settings.max_time_s)) throw TimeSpent{};
       e = evaluate(space.from_unit(x));
       e.k = static_cast<int>(journal.entries().size());
       e.x = x;
@@ -183,13 +197,15 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
   // Repeated points cost nothing but count for the optimizer: allow for them; the journal's
   // budget is what stops the run.
   p.max_evaluations = 4 * settings.budget + 10;
-  p.max_time_s = settings.max_time_s;
+  p.max_time_s = 0;  // see TimeSpent above
   p.x_tolerance = settings.x_tolerance;
   p.seed = settings.seed;
   try {
     r.stop_reason = optimizer.maximize(p).stop_reason;
   } catch (const BudgetSpent&) {
     r.stop_reason = "budget of evaluations reached";
+  } catch (const TimeSpent&) {
+    r.stop_reason = "wall-time limit reached";
   }
   r.best = *best;
   r.evaluations = static_cast<int>(journal.entries().size());

@@ -9,14 +9,18 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <sstream>
 
+#include "fingerforge/batch_runner.hpp"
+#include "fingerforge/content_hash.hpp"
 #include "fingerforge/field_contacts.hpp"
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/record_io.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
-#include "parallel.hpp"
 
 namespace ff {
 
@@ -231,14 +235,34 @@ GraspRecord GraspSimulator::run(const Pose& X_OT, const FrameSink& sink) const {
 std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& grasps, int threads,
                                                    const std::function<void(std::size_t)>& progress) const {
   expected_pose();  // once, before the workers start
-  std::vector<GraspRecord> out(grasps.size());
-  std::atomic<std::size_t> done{0};
-  parallel_for_index(grasps.size(), threads, [&](std::size_t i) {
-    out[i] = simulate(grasps[i], expected_, {});
-    const std::size_t d = ++done;
-    if (progress) progress(d);
-  });
-  return out;
+  BatchJob job;
+  job.size = grasps.size();
+  job.threads = threads;
+  job.simulate = [&](std::size_t i) { return simulate(grasps[i], expected_, {}); };
+  job.progress = progress;
+  job.fingerprint = batch_fingerprint(grasps);
+  BatchRunner* runner = batch_runner();
+  return runner ? runner->run(job) : run_on_threads(job);
+}
+
+std::uint64_t GraspSimulator::batch_fingerprint(const std::vector<Pose>& grasps) const {
+  // What the records depend on: the model's meshes and scenario text, the engine's settings and
+  // contact handling, the nominal record (the engine's own physics in one grasp) and the grasps.
+  const GraspModel& m = *model_;
+  std::uint64_t h = kFnvOffset;
+  for (const TriMesh* mesh : {&m.object, &m.fingers.left, &m.fingers.right, &m.base_mesh}) {
+    h = fnv1a_64(mesh->vertices.data(), mesh->vertices.size() * sizeof(Vec3), h);
+    h = fnv1a_64(mesh->triangles.data(), mesh->triangles.size() * sizeof(mesh->triangles[0]), h);
+  }
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(m.scenario.file, ec)) h = fnv1a_64(read_file(m.scenario.file), h);
+  for (const auto& [k, v] : settings_) h = fnv1a_64(k + "=" + v + "\n", h);
+  h = fnv1a_64(engine_.contact_handling(), h);
+  GraspRecord nominal = nominal_record();
+  nominal.wall_ms = 0;  // the one field that differs between identical runs
+  h = fnv1a_64(record_to_json_line(nominal), h);
+  for (const Pose& X : grasps) h = fnv1a_64(X.matrix().data(), 16 * sizeof(double), h);
+  return h;
 }
 
 GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const {

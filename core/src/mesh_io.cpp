@@ -280,7 +280,14 @@ MeshFile read_mesh(const std::filesystem::path& path) {
   return parse_mesh(read_file(path), path.string(), ext == ".obj");
 }
 
+namespace {
+bool g_writes_outputs = true;
+}
+bool writes_outputs() { return g_writes_outputs; }
+void set_writes_outputs(bool on) { g_writes_outputs = on; }
+
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  if (!writes_outputs()) return;
   const std::filesystem::path tmp = path.string() + ".tmp" + std::to_string(::getpid());
   {
     FILE* f = std::fopen(tmp.c_str(), "wb");

@@ -7,20 +7,13 @@
 #include <mutex>
 #include <sstream>
 
+#include "fingerforge/content_hash.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/process.hpp"
 
 namespace ff {
 namespace {
-
-std::uint64_t fnv1a(std::string_view s, std::uint64_t h = 1469598103934665603ULL) {
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  return h;
-}
 
 }  // namespace
 
@@ -73,7 +66,7 @@ std::filesystem::path render_scad_expr(const std::filesystem::path& script, cons
   key << openscad_version() << '\n' << text << '\n';
   for (const auto& [k, v] : defines) key << k << '=' << v << '\n';
   char hash[17];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(key.str())));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a_64(key.str())));
   const std::filesystem::path dir = cache_dir() / "scad";
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

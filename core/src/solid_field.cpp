@@ -1,6 +1,7 @@
 // Signed distance fields and surface samples of solids (see solid_field.hpp). The only file
 // that includes OpenVDB: its headers are heavy, and nothing else needs its types.
 #include "fingerforge/solid_field.hpp"
+#include "fingerforge/content_hash.hpp"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
@@ -302,14 +303,8 @@ std::size_t SolidField::active_voxels() const { return grids_->fine->activeVoxel
 std::shared_ptr<const SolidField> cached_solid_field(const TriMesh& mesh, const FieldSettings& set) {
   // Key: a hash of the vertex and index data and the settings. Collisions of a 64-bit FNV hash
   // between the meshes of one run are not a practical concern.
-  std::uint64_t key = 1469598103934665603ULL;
-  auto mix = [&](const void* p, std::size_t n) {
-    const auto* c = static_cast<const unsigned char*>(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      key ^= c[i];
-      key *= 1099511628211ULL;
-    }
-  };
+  std::uint64_t key = kFnvOffset;
+  auto mix = [&](const void* p, std::size_t n) { key = fnv1a_64(p, n, key); };
   mix(mesh.vertices.data(), mesh.vertices.size() * sizeof(Vec3));
   mix(mesh.triangles.data(), mesh.triangles.size() * sizeof(mesh.triangles[0]));
   mix(&set.voxel_m, sizeof set.voxel_m);

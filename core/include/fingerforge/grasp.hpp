@@ -96,6 +96,7 @@ class GraspSimulator {
   const GraspModel& model() const { return *model_; }
 
  private:
+  std::uint64_t batch_fingerprint(const std::vector<Pose>& grasps) const;
   GraspRecord simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const;
   WorldDesc world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
 

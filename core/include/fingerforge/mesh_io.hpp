@@ -29,6 +29,12 @@ MeshFile read_mesh(const std::filesystem::path& path);
 /// Writes a binary STL in millimetres, through a temporary file renamed into place.
 void write_stl(const std::filesystem::path& path, const TriMesh& mesh, const std::string& header = "fingerforge");
 
+/// Whether this process writes outputs (default: yes). In a run where several processes compute
+/// the same thing (MPI ranks, see docs/performance.md) only one writes; the others turn this
+/// off and every output function here (and the design journal) then does nothing.
+bool writes_outputs();
+void set_writes_outputs(bool on);
+
 /// Writes `content` to `path` atomically: temp file in the same folder, flush, rename.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 /// Reads a whole file; InputError naming it if it cannot be opened.
