@@ -70,6 +70,14 @@ extern "C" void on_terminate(int sig) {
   std::raise(sig);
 }
 
+// Ends every rank after rank 0 said why; its SIGTERM handler would only repeat it.
+[[noreturn]] void abort_run() {
+  std::fflush(stderr);
+  std::signal(SIGTERM, SIG_DFL);
+  MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+  std::_Exit(kExitRuntime);
+}
+
 void send_bytes(const std::string& bytes, int dest, int tag) {
   MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
 }
@@ -239,16 +247,14 @@ class MpiBatchRunner final : public BatchRunner {
                          "(--mpi-timeout %.0f s): it hangs, or is still setting up; ending the run, nothing of this batch was "
                          "written\n",
                          r, batch_, held, timeout_s);
-            std::fflush(stderr);
-            MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+            abort_run();
           }
           if (e > b && timeout_s > 0 && held > timeout_s) {
             std::fprintf(stderr,
                          "fingerforge: error: MPI rank %d has not answered for %.0f s while simulating grasps [%zu, %zu) of "
                          "batch %ld (--mpi-timeout %.0f s); ending the run, nothing of this batch was written\n",
                          r, held, b, e, batch_, timeout_s);
-            std::fflush(stderr);
-            MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+            abort_run();
           }
         }
         continue;
@@ -266,8 +272,7 @@ class MpiBatchRunner final : public BatchRunner {
                      "fingerforge: error: MPI rank %d computes a different batch (%s) than rank 0 (%s): the ranks do not "
                      "see the same scenario, meshes, engine or build\n",
                      from, strip_threads(head).c_str(), strip_threads(mine).c_str());
-        std::fflush(stderr);
-        MPI_Abort(MPI_COMM_WORLD, kExitRuntime);
+        abort_run();
       }
       const int threads = std::atoi(head.c_str() + head.find(" threads ") + 9);
       const std::size_t got = read_records(msg, 1, out, from);

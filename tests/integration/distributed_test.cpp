@@ -157,7 +157,7 @@ TEST(Distributed, ShortDesignUnderMpiIsByteIdentical) {
 Outcome disturb_rank(const fs::path& out, int rank, const std::string& action, const std::string& extra) {
   const std::string log = out.string() + ".log";
   std::ostringstream s;
-  s << kMpirun << kBin << " evaluate " << scen("bracket") << " --method pfo --grasps 100 --threads 1 " << extra << " -o "
+  s << "timeout 180 " << kMpirun << kBin << " evaluate " << scen("bracket") << " --method pfo --grasps 100 --threads 1 " << extra << " -o "
     << out.string() << " 2>" << log << " & mp=$!; "
     << "pid=; for k in $(seq 1 600); do "
     << "  for p in $(pgrep -f \"" << out.string() << "\"); do "
@@ -177,10 +177,12 @@ TEST(Distributed, KilledRankEndsTheRunWithTheGraspsInFlightAndWritesNothing) {
   EXPECT_FALSE(fs::exists(d / "out" / "evaluation.json"));
 }
 
+// The timeout must exceed what a chunk takes on a loaded machine (a 3 s timeout fired on a
+// rank that was merely slow while ctest ran another test beside it): 15 s.
 TEST(Distributed, HungRankIsTimedOutWithAMessageNamingIt) {
   REQUIRE_MPI();
   ff::test::TempDir d;
-  const Outcome r = disturb_rank(d / "out", 2, "-STOP", "--mpi-timeout 3");
+  const Outcome r = disturb_rank(d / "out", 2, "-STOP", "--mpi-timeout 15");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.err.find("MPI rank 2 has not"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(d / "out" / "evaluation.json"));
