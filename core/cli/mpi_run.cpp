@@ -94,9 +94,13 @@ std::string receive_bytes(int source, int tag, int* from = nullptr) {
 }
 
 // Waits for a message without spinning a core: Open MPI's blocking receive polls at full speed,
-// which on a machine with as many ranks as cores would take a core from the simulations.
+// which on a machine with as many ranks as cores would take a core from the simulations. Each
+// probe costs a pass through Open MPI's progress engine, so the pause between probes grows from
+// 0.1 to 5 ms while nothing comes (measured: probing every 0.2 ms cost rank 0's simulations a
+// sixth of their core; 5 ms keeps a worker's wait for its next chunk well under 1 % of a chunk).
 bool wait_message(int source, int tag, double timeout_s, int* from) {
   const auto t0 = Clock::now();
+  auto pause = std::chrono::microseconds(100);
   for (;;) {
     int flag = 0;
     MPI_Status st;
@@ -106,7 +110,8 @@ bool wait_message(int source, int tag, double timeout_s, int* from) {
       return true;
     }
     if (timeout_s > 0 && std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) return false;
-    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::microseconds(5000));
   }
 }
 
@@ -191,6 +196,7 @@ class MpiBatchRunner final : public BatchRunner {
     std::vector<Clock::time_point> sent(static_cast<std::size_t>(size_), Clock::now());
     std::vector<char> joined(static_cast<std::size_t>(size_), 0);
     std::mutex inflight_mutex;
+    std::vector<int> owner(job.size, 0);  // which rank simulated each grasp
     auto publish = [&] {
       std::ostringstream os;
       os << "grasps in flight of batch " << batch_ << ":";
@@ -218,6 +224,7 @@ class MpiBatchRunner final : public BatchRunner {
           part.simulate = [&job, b = b](std::size_t i) { return job.simulate(b + i); };
           std::vector<GraspRecord> recs = run_on_threads(part);
           for (std::size_t i = 0; i < recs.size(); ++i) out[b + i] = std::move(recs[i]);
+          for (std::size_t i = b; i < e; ++i) owner[i] = 0;
           {
             std::lock_guard lock(inflight_mutex);
             inflight[0] = {0, 0};
@@ -276,6 +283,10 @@ class MpiBatchRunner final : public BatchRunner {
       }
       const int threads = std::atoi(head.c_str() + head.find(" threads ") + 9);
       const std::size_t got = read_records(msg, 1, out, from);
+      if (got) {
+        const auto [pb, pe] = inflight[static_cast<std::size_t>(from)];
+        for (std::size_t i = pb; i < pe; ++i) owner[i] = from;
+      }
       std::pair<std::size_t, std::size_t> chunk = take(std::max(1, threads));
       const std::int64_t range[2] = {static_cast<std::int64_t>(chunk.first), static_cast<std::int64_t>(chunk.second)};
       MPI_Send(range, 2, MPI_INT64_T, from, kTagWork, MPI_COMM_WORLD);
@@ -294,6 +305,22 @@ class MpiBatchRunner final : public BatchRunner {
     }
     local.join();
     if (local_error) std::rethrow_exception(local_error);
+    // Who did what: grasps and simulated wall time per rank, and the slowest grasp (the floor
+    // of a batch's time however many ranks share it).
+    std::vector<std::size_t> n_by_rank(static_cast<std::size_t>(size_), 0);
+    std::vector<double> ms_by_rank(static_cast<std::size_t>(size_), 0);
+    double slowest_ms = 0;
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      ++n_by_rank[static_cast<std::size_t>(owner[i])];
+      ms_by_rank[static_cast<std::size_t>(owner[i])] += out[i].wall_ms;
+      slowest_ms = std::max(slowest_ms, out[i].wall_ms);
+    }
+    std::ostringstream per_rank;
+    for (int r = 0; r < size_; ++r)
+      per_rank << (r ? ", " : "") << "rank " << r << " " << n_by_rank[static_cast<std::size_t>(r)] << " grasps "
+               << static_cast<long>(ms_by_rank[static_cast<std::size_t>(r)]) << " ms";
+    debug("mpi: batch " + std::to_string(batch_) + ": " + per_rank.str() + "; slowest grasp " +
+          std::to_string(static_cast<long>(slowest_ms)) + " ms");
     char line[200];
     std::snprintf(line, sizeof line,
                   "mpi: batch %ld: %zu grasps on %d ranks, %zu messages, %zu bytes, manager busy %.0f us (%.1f us/grasp)",
