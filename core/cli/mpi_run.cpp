@@ -200,10 +200,13 @@ class MpiBatchRunner final : public BatchRunner {
     auto publish = [&] {
       std::ostringstream os;
       os << "grasps in flight of batch " << batch_ << ":";
+      bool any = false;
       for (int r = 0; r < size_; ++r) {
         const auto [b, e] = inflight[static_cast<std::size_t>(r)];
         if (e > b) os << " rank " << r << " [" << b << ", " << e << ")";
+        any = any || e > b;
       }
+      if (!any) os << " none";
       publish_inflight(os.str());
     };
 
