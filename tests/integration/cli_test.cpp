@@ -18,27 +18,10 @@
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
+using CliRun = ff::test::ShellRun;
 
-// Runs the built program with arguments; stderr goes to a temp file.
-CliRun run(const std::string& args) {
-  ff::test::TempDir dir;
-  const std::string cmd = std::string(FF_BINARY_DIR) + "/fingerforge " + args + " 2>" + (dir / "err").string();
-  CliRun r{};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  FILE* e = fopen((dir / "err").c_str(), "r");
-  while (e && (n = fread(buf.data(), 1, buf.size(), e)) > 0) r.err.append(buf.data(), n);
-  if (e) fclose(e);
-  return r;
-}
+// Runs the built program with arguments.
+CliRun run(const std::string& args) { return ff::test::run_shell(std::string(FF_BINARY_DIR) + "/fingerforge " + args); }
 
 std::string scen(const std::string& name) { return ff::test::scenario(name).string(); }
 

@@ -23,25 +23,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Outcome {
-  int code;
-  std::string out, err;
-};
+using Outcome = ff::test::ShellRun;
 
-// Runs a shell command line; stdout captured, stderr to a file read back.
+// Runs a bash command line (the scripts below use bash's $(...) and job control).
 Outcome sh(const std::string& line) {
-  ff::test::TempDir dir;
-  const std::string cmd = "bash -c '" + line + "' 2>" + (dir / "err").string();
-  Outcome r{};
-  FILE* p = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  std::size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(dir / "err");
-  r.err.assign(std::istreambuf_iterator<char>(e), {});
-  return r;
+  std::string cmd = "bash -c '";
+  cmd += line;
+  cmd += '\'';
+  return ff::test::run_shell(cmd);
 }
 
 const std::string kBin = std::string(FF_BINARY_DIR) + "/fingerforge";
@@ -99,6 +88,14 @@ void expect_same_outputs(const fs::path& a, const fs::path& b) {
     }
     EXPECT_TRUE(comparable(a / n) == comparable(b / n)) << n << " differs between " << a << " and " << b;
   }
+}
+
+// dir/<stem><i>.jsonl (built with += : g++ 12 warns, falsely, on "s" + std::to_string(i))
+std::string numbered(const fs::path& dir, const std::string& stem, int i) {
+  std::string name = stem;
+  name += std::to_string(i);
+  name += ".jsonl";
+  return (dir / name).string();
 }
 
 bool have_mpi() {
@@ -194,7 +191,7 @@ TEST(Distributed, ShardsMergeIntoTheSingleRunAndMismatchesAreRefused) {
   ASSERT_EQ(sh(cmd + (d / "single").string()).code, 0);
   for (int i = 1; i <= 3; ++i) {
     const Outcome r = sh(cmd + (d / "merged").string() + " --shard " + std::to_string(i) + "/3 --shard-file " +
-                     (d / ("s" + std::to_string(i) + ".jsonl")).string());
+                     numbered(d.path(), "s", i));
     ASSERT_EQ(r.code, 0) << r.err;
   }
   EXPECT_FALSE(fs::exists(d / "merged" / "evaluation.json")) << "a shard writes its records only";
@@ -225,7 +222,7 @@ TEST(Distributed, ShardsMergeIntoTheSingleRunAndMismatchesAreRefused) {
   const std::string copied = (scen_copy.path() / "bracket" / "scenario.yaml").string();
   const std::string cmd2 = kBin + " -q evaluate " + copied + " --method pfo --grasps 20 --threads 2 -o " + (d / "c").string();
   for (int i = 1; i <= 2; ++i)
-    ASSERT_EQ(sh(cmd2 + " --shard " + std::to_string(i) + "/2 --shard-file " + (d / ("c" + std::to_string(i) + ".jsonl")).string()).code, 0);
+    ASSERT_EQ(sh(cmd2 + " --shard " + std::to_string(i) + "/2 --shard-file " + numbered(d.path(), "c", i)).code, 0);
   {
     std::ofstream app(copied, std::ios::app);
     app << "# edited after the shards ran\n";

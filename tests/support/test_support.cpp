@@ -1,6 +1,10 @@
 #include "test_support.hpp"
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <unistd.h>
 
@@ -15,6 +19,21 @@ TempDir::TempDir() {
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
+}
+
+ShellRun run_shell(const std::string& command_line) {
+  TempDir dir;
+  const std::string cmd = "{ " + command_line + " ; } 2>" + (dir / "err").string();
+  ShellRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(dir / "err", std::ios::binary);
+  r.err.assign(std::istreambuf_iterator<char>(e), {});
+  return r;
 }
 
 void write_text(const std::filesystem::path& p, const std::string& text) {
