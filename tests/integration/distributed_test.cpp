@@ -11,7 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cctype>
 #include <algorithm>
 #include <sstream>
 #include <string>
@@ -98,6 +98,16 @@ std::string numbered(const fs::path& dir, const std::string& stem, int i) {
   return (dir / name).string();
 }
 
+// The text with the number before the first " s\n" removed (the wall time of evaluate's summary
+// line). By hand: std::regex trips g++ 12's -Wmaybe-uninitialized under the sanitizer build.
+std::string without_wall_time(std::string text) {
+  const std::size_t end = text.find(" s\n");
+  if (end == std::string::npos) return text;
+  std::size_t begin = end;
+  while (begin > 0 && (std::isdigit(static_cast<unsigned char>(text[begin - 1])) || text[begin - 1] == '.')) --begin;
+  return text.erase(begin, end - begin);
+}
+
 bool have_mpi() {
 #ifdef FF_TEST_MPI
   return true;
@@ -121,8 +131,7 @@ TEST(Distributed, EvaluateUnderMpiIsByteIdenticalToThreads) {
   const Outcome mpi = sh(kMpirun + kBin + args + (d / "mpi").string());
   ASSERT_EQ(mpi.code, 0) << mpi.err;
   // stdout too, but for the wall time in its first line ("...: 12.8 s")
-  const std::regex wall(": [0-9.]+ s\n");
-  EXPECT_EQ(std::regex_replace(one.out, wall, ": t s\n"), std::regex_replace(mpi.out, wall, ": t s\n"));
+  EXPECT_EQ(without_wall_time(one.out), without_wall_time(mpi.out));
   expect_same_outputs(d / "threads", d / "mpi");
 }
 
@@ -215,6 +224,17 @@ TEST(Distributed, ShardsMergeIntoTheSingleRunAndMismatchesAreRefused) {
   const Outcome slicing = sh(kBin + " merge " + s1 + " " + (d / "of4.jsonl").string() + " " + s3);
   EXPECT_EQ(slicing.code, 2);
   EXPECT_NE(slicing.err.find("slicing"), std::string::npos) << slicing.err;
+  // A shard of another build (its header says so): refused, by both the others and this program.
+  {
+    std::string text = read(s2);
+    const std::size_t at = text.find("\"build\":\"");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 9, "other-");
+    ff::test::write_text(d / "other-build.jsonl", text);
+  }
+  const Outcome build = sh(kBin + " merge " + s1 + " " + (d / "other-build.jsonl").string() + " " + s3);
+  EXPECT_EQ(build.code, 2);
+  EXPECT_NE(build.err.find("made by build other-"), std::string::npos) << build.err;
   // Inputs changed after the shards ran: the batch's fingerprint no longer matches.
   ff::test::TempDir scen_copy;
   for (const char* part : {"bracket", "common"})  // the scenario and the gripper URDF it names
