@@ -115,6 +115,16 @@ bool wait_message(int source, int tag, double timeout_s, int* from) {
   }
 }
 
+// Grasps [b, e) of job on this rank's threads, into out[b, e).
+void simulate_range(const BatchJob& job, std::size_t b, std::size_t e, std::vector<GraspRecord>& out) {
+  BatchJob part = job;
+  part.size = e - b;
+  part.progress = {};
+  part.simulate = [&job, b](std::size_t i) { return job.simulate(b + i); };
+  std::vector<GraspRecord> recs = run_on_threads(part);
+  for (std::size_t i = 0; i < recs.size(); ++i) out[b + i] = std::move(recs[i]);
+}
+
 std::string records_text(const std::vector<GraspRecord>& out, std::size_t begin, std::size_t end) {
   std::string s;
   for (std::size_t i = begin; i < end; ++i) s += std::to_string(i) + " " + record_to_json_line(out[i]) + "\n";
@@ -221,12 +231,7 @@ class MpiBatchRunner final : public BatchRunner {
             inflight[0] = {b, e};
             publish();
           }
-          BatchJob part = job;
-          part.size = e - b;
-          part.progress = {};
-          part.simulate = [&job, b = b](std::size_t i) { return job.simulate(b + i); };
-          std::vector<GraspRecord> recs = run_on_threads(part);
-          for (std::size_t i = 0; i < recs.size(); ++i) out[b + i] = std::move(recs[i]);
+          simulate_range(job, b, e, out);
           for (std::size_t i = b; i < e; ++i) owner[i] = 0;
           {
             std::lock_guard lock(inflight_mutex);
@@ -341,12 +346,7 @@ class MpiBatchRunner final : public BatchRunner {
       MPI_Recv(range, 2, MPI_INT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       const auto b = static_cast<std::size_t>(range[0]), e = static_cast<std::size_t>(range[1]);
       if (b == e) return;
-      BatchJob part = job;
-      part.size = e - b;
-      part.progress = {};
-      part.simulate = [&job, b](std::size_t i) { return job.simulate(b + i); };
-      std::vector<GraspRecord> recs = run_on_threads(part);
-      for (std::size_t i = 0; i < recs.size(); ++i) out[b + i] = std::move(recs[i]);
+      simulate_range(job, b, e, out);
       results = records_text(out, b, e);
     }
   }

@@ -240,9 +240,12 @@ std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& gras
   job.threads = threads;
   job.simulate = [&](std::size_t i) { return simulate(grasps[i], expected_, {}); };
   job.progress = progress;
-  job.fingerprint = batch_fingerprint(grasps);
   BatchRunner* runner = batch_runner();
-  return runner ? runner->run(job) : run_on_threads(job);
+  if (!runner) return run_on_threads(job);
+  // Only a runner that shares the batch with other processes needs its fingerprint: the plain
+  // threaded run does not hash meshes and read the scenario file again per batch.
+  job.fingerprint = batch_fingerprint(grasps);
+  return runner->run(job);
 }
 
 std::uint64_t GraspSimulator::batch_fingerprint(const std::vector<Pose>& grasps) const {
