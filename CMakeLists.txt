@@ -39,6 +39,11 @@ set(FF_PLUGIN_BUILD_DIR ${CMAKE_BINARY_DIR}/plugins)
 set(FF_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/lib/fingerforge/plugins)
 file(MAKE_DIRECTORY ${FF_PLUGIN_BUILD_DIR})
 
+# The HTML report's viewer (three.js + uPlot, bundled into one script by esbuild from the npm
+# packages that setup.sh installs into core/report/web/node_modules: docs/report.md).
+set(FF_REPORT_BUILD_DIR ${CMAKE_BINARY_DIR}/report-assets)
+set(FF_REPORT_INSTALL_DIR ${CMAKE_INSTALL_PREFIX}/share/fingerforge/report)
+
 find_package(Eigen3 3.4 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED CONFIG)
 find_package(nlohmann_json 3 REQUIRED CONFIG)

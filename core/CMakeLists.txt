@@ -41,12 +41,35 @@ set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSIO
 install(TARGETS fingerforge LIBRARY DESTINATION lib)
 install(DIRECTORY include/fingerforge DESTINATION include)
 
-add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp)
+add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp cli/replays.cpp cli/html_report.cpp)
 set_target_properties(fingerforge-cli PROPERTIES OUTPUT_NAME fingerforge RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fingerforge-cli PRIVATE fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
-target_compile_definitions(fingerforge-cli PRIVATE FF_BUILD_ID="${FF_BUILD_ID}")
+target_compile_definitions(fingerforge-cli PRIVATE FF_BUILD_ID="${FF_BUILD_ID}"
+  FF_REPORT_BUILD_DIR="${FF_REPORT_BUILD_DIR}" FF_REPORT_INSTALL_DIR="${FF_REPORT_INSTALL_DIR}")
 if(MPI_C_FOUND)
   target_link_libraries(fingerforge-cli PRIVATE MPI::MPI_C)
   target_compile_definitions(fingerforge-cli PRIVATE FF_WITH_MPI=1)
 endif()
 install(TARGETS fingerforge-cli RUNTIME DESTINATION bin)
+
+# The report's bundled viewer: node + esbuild over core/report/web (its npm packages are
+# installed by setup.sh). Without them the program builds and runs, and says, when a command
+# would write a report, what to install.
+set(FF_REPORT_WEB ${CMAKE_CURRENT_SOURCE_DIR}/report/web)
+find_program(FF_NODE node)
+if(FF_NODE AND EXISTS ${FF_REPORT_WEB}/node_modules/esbuild AND EXISTS ${FF_REPORT_WEB}/node_modules/three)
+  file(GLOB FF_REPORT_SOURCES ${FF_REPORT_WEB}/src/*)
+  add_custom_command(
+    OUTPUT ${FF_REPORT_BUILD_DIR}/fingerforge-report.js ${FF_REPORT_BUILD_DIR}/fingerforge-report.css
+    COMMAND ${FF_NODE} ${FF_REPORT_WEB}/build.mjs ${FF_REPORT_BUILD_DIR}
+    DEPENDS ${FF_REPORT_SOURCES} ${FF_REPORT_WEB}/build.mjs ${FF_REPORT_WEB}/package-lock.json
+    COMMENT "Bundling the report viewer (three.js, uPlot) with esbuild")
+  add_custom_target(report-assets ALL DEPENDS ${FF_REPORT_BUILD_DIR}/fingerforge-report.js)
+  install(FILES ${FF_REPORT_BUILD_DIR}/fingerforge-report.js ${FF_REPORT_BUILD_DIR}/fingerforge-report.css
+          DESTINATION share/fingerforge/report)
+  set(FF_REPORT_ASSETS ON PARENT_SCOPE)
+else()
+  message(WARNING "The HTML report's viewer is not built: node or the npm packages of core/report/web are missing "
+                  "(bash setup.sh installs them: npm ci in core/report/web). Commands will write no report.")
+  set(FF_REPORT_ASSETS OFF PARENT_SCOPE)
+endif()

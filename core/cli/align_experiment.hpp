@@ -17,7 +17,9 @@ struct AlignmentRun {
 };
 
 /// Runs the scenario's sweeps (only `axes_csv`, e.g. "x,thz", when not empty; every K-th
-/// sample) with the session's fingers and engine, and writes the files into `dir`.
-AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir);
+/// sample) with the session's fingers and engine, and writes the files into `dir`; records the
+/// replays of a few grasps per axis (replays.hpp) into `replays_dir`.
+AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir,
+                                  const std::filesystem::path& replays_dir);
 
 }  // namespace ff::cli

@@ -3,6 +3,7 @@
 // sweep offsets the nominal grasp along one axis of the TCP frame; every grasp is one row of
 // grasps.csv; summary.json and table.md hold the rates per axis and per group; alignment.svg
 // plots success, misalignment and failure rates against the offset, one panel per axis.
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
@@ -16,6 +17,8 @@
 #include "session.hpp"
 #include "svg_plot.hpp"
 #include "align_experiment.hpp"
+#include "html_report.hpp"
+#include "replays.hpp"
 
 namespace ff::cli {
 namespace {
@@ -36,7 +39,8 @@ std::string unit_of(const std::string& axis) { return axis.size() == 3 ? "deg" :
 
 }  // namespace
 
-AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir) {
+AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir,
+                                  const std::filesystem::path& replays_dir) {
   std::vector<SweepAxis> sweeps;
   const std::vector<std::string> wanted = comma_list(axes_csv);
   for (const std::string& a : wanted) {
@@ -136,6 +140,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
       svg_plot(session.scenario.name + ": outcome rates against offset (" + session.model->fingers.method + ", " +
                    session.engine_name + ")",
                panels));
+  record_replays(session, sweep_replays(samples, records), replays_dir);
   return {summary, table.str(), png};
 }
 
@@ -153,15 +158,20 @@ Command add_align_command(CLI::App& app) {
   sub->add_option("-o,--output", *out, "Folder for grasps.csv, summary.json, table.md and alignment.svg")->required();
   sub->add_flag("--json", *json, "Print summary.json on stdout");
   return {sub, [=] {
+            const auto t0 = std::chrono::steady_clock::now();
             Session session(*opt);
-            const AlignmentRun run = alignment_experiment(session, *axes, *every, *out);
+            const AlignmentRun run = alignment_experiment(session, *axes, *every, *out, std::filesystem::path(*out) / "replays");
+            record_replays(session, {nominal_replay(session)}, std::filesystem::path(*out) / "replays");
             const std::string& png = run.png;
             const nlohmann::json& summary = run.summary;
             const std::filesystem::path dir = *out;
             const std::string table = run.table;
             if (*json) std::cout << summary.dump(2) << '\n';
             else std::cout << table << "written: " << dir.string() << "/{grasps.csv,summary.json,table.md,alignment.svg"
-                           << (png.empty() ? "" : ",alignment.png") << "}\n";
+                           << (png.empty() ? "" : ",alignment.png") << ",replays/}\n";
+            write_report_sources(dir, "align", *opt, session,
+                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            finish_report(dir, *json);
             return kExitOk;
           }};
 }

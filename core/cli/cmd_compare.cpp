@@ -3,7 +3,8 @@
 // compare.json and report.md: per engine the outcome rates, time per grasp and the analytic
 // physics checks; per pair of engines the share of grasps with the same outcome, the confusion
 // table, and for grasps both held the difference of the final object pose (median, p95);
-// compare.svg: success rate against offset per engine (alignment experiment).
+// compare.svg: success rate against offset per engine (alignment experiment); grasps.csv: each
+// grasp's outcome per engine; the HTML report (docs/report.md).
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/physics_checks.hpp"
 #include "progress.hpp"
+#include "html_report.hpp"
+#include "replays.hpp"
 #include "session.hpp"
 #include "svg_plot.hpp"
 
@@ -50,6 +53,7 @@ Command add_compare_command(CLI::App& app) {
             if (names.size() < 2) throw InputError("--engines: give at least two engines, e.g. ode,bullet");
             for (const auto& n : names) Registry::global().require(PluginKind::Engine, n);  // lists the known ones
 
+            const auto t_start = std::chrono::steady_clock::now();
             SessionOptions first = *opt;
             first.engine = names[0];
             Session session(first);
@@ -195,9 +199,30 @@ Command add_compare_command(CLI::App& app) {
               }
               write_svg_and_png((dir / "compare.svg").string(), svg_plot(s.name + ": success rate against offset, per engine", panels));
             }
+            // grasps.csv: every grasp's outcome per engine (the report plots it against the offset)
+            std::ostringstream csv;
+            csv << "axis,offset,unit";
+            for (const PerEngine& r : runs) csv << ',' << r.name;
+            csv << '\n';
+            for (std::size_t i = 0; i < samples.size(); ++i) {
+              char head[120];
+              const bool evaluation = samples[i].axis.empty();
+              std::snprintf(head, sizeof head, "%s,%.6g,%s", evaluation ? "evaluation" : samples[i].axis.c_str(),
+                            evaluation ? static_cast<double>(i + 1) : samples[i].offset,
+                            evaluation ? "grasp" : samples[i].axis.size() == 3 ? "deg" : "mm");
+              csv << head;
+              for (const PerEngine& r : runs) csv << ',' << to_string(r.records[i].outcome);
+              csv << '\n';
+            }
+            write_file_atomic(dir / "grasps.csv", csv.str());
             write_file_atomic(dir / "compare.json", j.dump(2) + "\n");
             write_file_atomic(dir / "report.md", md.str());
             std::cout << md.str();
+            // the report: the nominal grasp replayed on the first engine
+            record_replays(session, {nominal_replay(session)}, dir / "replays");
+            write_report_sources(dir, "compare", first, session,
+                                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+            finish_report(dir, false);
             return kExitOk;
           }};
 }

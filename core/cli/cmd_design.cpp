@@ -2,7 +2,8 @@
 // [--algorithm NAME] [--budget N] [--grasps N] -o DIR` and `fingerforge design --resume DIR`:
 // the whole method. Optimizes the finger parameters for Q, journaling every evaluation, then
 // writes the best fingers (left.stl, right.stl, fingers.json), design.json, journal.jsonl,
-// convergence.svg and, unless --no-align, the alignment experiment of the best design.
+// convergence.svg and, unless --no-align, the alignment experiment of the best design; then
+// replays of a few grasps and the HTML report (docs/report.md).
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,8 @@
 #include "fingerforge/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingers_json.hpp"
+#include "html_report.hpp"
+#include "replays.hpp"
 #include "report_json.hpp"
 #include "session.hpp"
 #include "svg_plot.hpp"
@@ -143,6 +146,11 @@ int run(DesignOptions o) {
   const nlohmann::json fingers = write_finger_files(best, s, dir);
   session.use_fingers(best.pair);
   const Evaluation ev = evaluate_design(*session.simulator, sets, session.threads);
+  {
+    std::vector<ReplayRequest> replays{nominal_replay(session)};
+    for (ReplayRequest& q : evaluation_replays(sets.evaluation, ev.evaluation)) replays.push_back(std::move(q));
+    record_replays(session, replays, dir / "replays");
+  }
   nlohmann::json design{{"scenario", s.name},
                         {"method", method.plugin},
                         {"engine", session.engine_name},
@@ -163,7 +171,7 @@ int run(DesignOptions o) {
                         {"fingers", fingers["fingers"]}};
   write_file_atomic(dir / "convergence.svg", convergence_svg(journal.entries(), s.name + ": " + method.plugin + " " + settings.algorithm));
   if (!o.no_align) {
-    const AlignmentRun a = alignment_experiment(session, "", o.align_every, dir / "alignment");
+    const AlignmentRun a = alignment_experiment(session, "", o.align_every, dir / "alignment", dir / "replays");
     design["alignment"] = {{"every", o.align_every},
                            {"position_offsets", a.summary["position_offsets"]},
                            {"angle_offsets", a.summary["angle_offsets"]},
@@ -173,12 +181,23 @@ int run(DesignOptions o) {
   with_timings["timings"] = {{"optimization_wall_s", wall_s}, {"evaluations_run_now", fresh},
                              {"evaluations_from_journal", r.replayed}, {"threads", session.threads}};
   write_file_atomic(dir / "design.json", with_timings.dump(2) + "\n");
+  // The report rebuilds (and --replay re-simulates) the best fingers from their parameters.
+  SessionOptions best_options = o.session;
+  best_options.params.clear();
+  for (const auto& [k, v] : r.best.params) {
+    char term[200];
+    std::snprintf(term, sizeof term, "%s=%.17g", k.c_str(), v);
+    best_options.params.push_back(term);
+  }
+  write_report_sources(dir, "design", best_options, session,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), true);
   std::printf("%s, %s on %s: Q %.4f -> %.4f after %d evaluations (%s), %.0f s\n", s.name.c_str(), method.plugin.c_str(),
               session.engine_name.c_str(), r.start.Q, r.best.Q, r.evaluations, r.stop_reason.c_str(), wall_s);
   for (const auto& [k, v] : r.best.params) std::printf("  %-14s %10.4g  (start %.4g)\n", k.c_str(), v, r.start.params.at(k));
   print_quality(ev.quality);
-  std::printf("written: %s/{left.stl,right.stl,fingers.json,design.json,journal.jsonl,convergence.svg%s}\n", dir.c_str(),
+  std::printf("written: %s/{left.stl,right.stl,fingers.json,design.json,journal.jsonl,convergence.svg%s,replays/}\n", dir.c_str(),
               o.no_align ? "" : ",alignment/");
+  finish_report(dir, false);
   return kExitOk;
 }
 

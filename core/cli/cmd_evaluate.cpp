@@ -1,12 +1,16 @@
 // `fingerforge evaluate SCENARIO [--method pfo|ifm] [--param k=v ...] [--engine NAME] [-o DIR]`:
 // simulates the evaluation (and robustness) sets of one design and prints S C R A W T V and Q;
-// writes evaluation.json (indices, weights, counts, seed, engine, timings).
+// writes evaluation.json (indices, weights, counts, seed, engine, timings), the replays of the
+// nominal, best and worst grasps and the HTML report (docs/report.md).
+#include <chrono>
 #include <filesystem>
 
 #include "common.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/mesh_io.hpp"
+#include "html_report.hpp"
 #include "progress.hpp"
+#include "replays.hpp"
 #include "report_json.hpp"
 #include "session.hpp"
 
@@ -24,6 +28,7 @@ Command add_evaluate_command(CLI::App& app) {
   sub->add_option("-o,--output", *out, "Folder to write evaluation.json into");
   sub->add_flag("--json", *json, "Print evaluation.json on stdout");
   return {sub, [=] {
+            const auto t0 = std::chrono::steady_clock::now();
             Session session(*opt);
             if (*grasps > 0) session.scenario.quality.evaluation.grasps = *grasps;
             const EvaluationSets sets = evaluation_sets(session.scenario, session.seed);
@@ -43,8 +48,14 @@ Command add_evaluate_command(CLI::App& app) {
                                {"grasps", e.evaluation.size() + e.robustness.size()},
                                {"threads", session.threads}};
             if (!out->empty()) {
-              std::filesystem::create_directories(*out);
-              write_file_atomic(std::filesystem::path(*out) / "evaluation.json", full.dump(2) + "\n");
+              const std::filesystem::path dir = *out;
+              std::filesystem::create_directories(dir);
+              write_file_atomic(dir / "evaluation.json", full.dump(2) + "\n");
+              std::vector<ReplayRequest> replays{nominal_replay(session)};
+              for (ReplayRequest& r : evaluation_replays(sets.evaluation, e.evaluation)) replays.push_back(std::move(r));
+              record_replays(session, replays, dir / "replays");
+              write_report_sources(dir, "evaluate", *opt, session,
+                                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             }
             if (*json) {
               std::cout << full.dump(2) << '\n';
@@ -54,6 +65,7 @@ Command add_evaluate_command(CLI::App& app) {
                           static_cast<unsigned long long>(session.seed), e.wall_s);
               print_quality(e.quality);
             }
+            if (!out->empty()) finish_report(*out, *json);
             return kExitOk;
           }};
 }

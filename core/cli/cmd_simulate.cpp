@@ -11,6 +11,7 @@
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/registry.hpp"
 #include "fingerforge/units.hpp"
+#include "replays.hpp"
 #include "session.hpp"
 
 namespace ff::cli {
@@ -64,29 +65,19 @@ Command add_simulate_command(CLI::App& app) {
                   "Instead of one grasp, run N grasps perturbed as the scenario's evaluation set (seeded), in parallel")
       ->check(CLI::NonNegativeNumber);
   sub->add_option("--offset", *offset, "Offset from the nominal grasp in the TCP frame, e.g. x=1.5,thz=10 (mm, deg)");
-  sub->add_option("--record", *record, "Write the trajectory (poses every 10 steps, contacts) as JSON to this file");
+  sub->add_option("--record", *record, "Write the trajectory (every 10 steps: poses, contacts, forces) as JSON to this file (docs/report.md)");
   sub->add_flag("--json", *json, "Print one JSON object on stdout");
   return {sub, [=] {
             Session session(*opt);
             if (*perturb > 0) return run_perturbed(session, *perturb, *json);
             const Pose X_OT = session.model->scenario.X_OT_nominal * parse_offset(*offset);
-            nlohmann::json frames = nlohmann::json::array();
-            FrameSink sink;
-            if (!record->empty())
-              sink = [&](const TrajectoryFrame& f) {
-                nlohmann::json poses = nlohmann::json::array();
-                for (const Pose& X : f.X_WB) poses.push_back(pose_json(X));
-                nlohmann::json cs = nlohmann::json::array();
-                for (const Contact& c : f.contacts)
-                  cs.push_back({{"a", c.body_a}, {"b", c.body_b}, {"p_mm", mm3(c.p_W)}, {"n", {c.n_W.x(), c.n_W.y(), c.n_W.z()}},
-                                {"depth_mm", c.depth_m * kMToMm}, {"f_a_n", {c.f_a_W.x(), c.f_a_W.y(), c.f_a_W.z()}}});
-                frames.push_back({{"t_s", f.t_s}, {"phase", f.phase}, {"X_WB", poses}, {"contacts", cs}});
-              };
-            const GraspRecord rec = session.simulator->run(X_OT, sink);
+            GraspRecord rec;
             if (!record->empty()) {
-              nlohmann::json traj{{"bodies", {"fixture", "object", "gripper-base", "finger-left", "finger-right"}},
-                                  {"frames", frames}};
-              write_file_atomic(*record, traj.dump());
+              const ReplayRequest req{"simulate", offset->empty() ? "nominal grasp" : "grasp offset " + *offset,
+                                      {{"kind", offset->empty() ? "nominal" : "offset"}, {"offset", *offset}}, X_OT};
+              write_file_atomic(*record, record_trajectory(session, req, &rec).dump() + "\n");
+            } else {
+              rec = session.simulator->run(X_OT);
             }
             const nlohmann::json out = record_json(rec, session);
             if (*json) std::cout << out.dump(2) << '\n';

@@ -7,6 +7,7 @@ namespace ff::cli {
 
 Verbosity g_verbosity = Verbosity::Normal;
 std::string g_program = "fingerforge";
+std::string g_command_line;
 
 void log(const std::string& line) {
   if (g_verbosity != Verbosity::Quiet) std::cerr << line << '\n';

@@ -15,6 +15,8 @@ enum class Verbosity { Quiet, Normal, Verbose };
 extern Verbosity g_verbosity;
 /// Starts every error message ("fingerforge", or "fingerforge rank 2" under MPI).
 extern std::string g_program;
+/// The command as typed, without the program name (for the run's source.json).
+extern std::string g_command_line;
 
 /// A line on stderr unless --quiet.
 void log(const std::string& line);
@@ -49,5 +51,6 @@ Command add_evaluate_command(CLI::App& app);
 Command add_align_command(CLI::App& app);
 Command add_design_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
+Command add_report_command(CLI::App& app);
 
 }  // namespace ff::cli

@@ -57,7 +57,7 @@ int run_cli(const std::vector<std::string>& args, MpiScope& mpi, bool merging) {
   const std::vector<Command> commands{
       add_plugins_command(app), add_mesh_command(app),     add_validate_command(app), add_fingers_command(app),
       add_scene_command(app),   add_evaluate_command(app), add_align_command(app),    add_design_command(app),
-      add_compare_command(app), add_simulate_command(app),
+      add_compare_command(app), add_simulate_command(app), add_report_command(app),
   };
   auto* merge = app.add_subcommand("merge", "Combine the shard files of one --shard i/N run into the outputs a single run writes");
   std::vector<std::string> shard_files;
@@ -65,6 +65,8 @@ int run_cli(const std::vector<std::string>& args, MpiScope& mpi, bool merging) {
 
   std::vector<const char*> argv;
   for (const std::string& a : args) argv.push_back(a.c_str());
+  g_command_line = "fingerforge";
+  for (std::size_t i = 1; i < args.size(); ++i) g_command_line += " " + args[i];
   try {
     app.parse(static_cast<int>(argv.size()), const_cast<char**>(argv.data()));
   } catch (const CLI::ParseError& e) {
