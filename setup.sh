@@ -18,6 +18,11 @@ packages=(
   openscad admesh xvfb xauth librsvg2-bin time
 )
 
+# The report's browser test (tests/report) runs in Debian's chromium; Node.js and npm build the
+# report's viewer. Images that ship Node.js have npm with it; elsewhere Debian's packages.
+[ "$job" = test ] && packages+=(chromium)
+command -v npm >/dev/null || packages+=(nodejs npm)
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -30,9 +35,20 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends "${packages[@]}"
 fi
 
+# The report's npm packages (three, uPlot; esbuild bundles them; playwright-core drives the
+# browser test), exactly as package-lock.json pins them; again only when the lock file changed.
+web=core/report/web
+if ! cmp -s "$web/package-lock.json" "$web/node_modules/.fingerforge-lock"; then
+  echo "setup: installing the report's npm packages (npm ci in $web)" >&2
+  (cd "$web" && npm ci --no-audit --no-fund)
+  cp "$web/package-lock.json" "$web/node_modules/.fingerforge-lock"
+fi
+
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-[ -f build/build.ninja ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"
+# configured every time (a second of work): the report's viewer is a target only once its npm
+# packages are there, and an older build tree may predate them
+if [ -f build/build.ninja ]; then cmake -S . -B build >/dev/null; else cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"; fi
 cmake --build build -j2
 
 case "$job" in
@@ -40,8 +56,9 @@ case "$job" in
     # The main job: design IFM fingers for the paper's bracket on the default engine (ODE), with
     # a budget that finishes in a minute or two on 2 cores. The fingers and the report land in
     # results/bracket-ifm/ (left.stl, right.stl, design.json, journal.jsonl, convergence.svg,
-    # alignment/). A killed run continues with: build/fingerforge design --resume results/bracket-ifm
+    # alignment/, replays/, report/). A killed run continues with: build/fingerforge design --resume results/bracket-ifm
     build/fingerforge validate scenarios/bracket/scenario.yaml
+    # It ends by printing the path of the HTML report (results/bracket-ifm/report/index.html).
     build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --budget 30 --grasps 50 \
       --align-every 4 -o results/bracket-ifm
     ;;

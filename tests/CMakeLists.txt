@@ -67,4 +67,25 @@ add_dependencies(distributed_tests fingerforge-cli ff-engine-ode ff-fingers-pfo-
 if(MPI_C_FOUND)
   target_compile_definitions(distributed_tests PRIVATE FF_TEST_MPI=1)
 endif()
+# The report's data through the program (its page is tested in a browser below)
+ff_test(report_tests integration integration/report_test.cpp)
+add_dependencies(report_tests fingerforge-cli ff-engine-ode ff-fingers-ifm-imprint)
 add_subdirectory(bench)
+
+# The HTML report in a real browser (tests/report): two runs write report folders (fixtures),
+# then node's test runner drives Debian's chromium through playwright-core over both; the
+# screenshots land in report-artifacts/ of the build tree (CI keeps them).
+if(FF_REPORT_ASSETS)
+  set(ff_report_runs ${CMAKE_BINARY_DIR}/report-test)
+  set(ff_cli $<TARGET_FILE:fingerforge-cli>)
+  add_test(NAME report_run_design COMMAND sh -c
+    "rm -rf '${ff_report_runs}/design' && '${ff_cli}' design '${PROJECT_SOURCE_DIR}/scenarios/cube/scenario.yaml' --method ifm --budget 3 --grasps 6 --align-every 5 --threads 2 -o '${ff_report_runs}/design'")
+  add_test(NAME report_run_compare COMMAND sh -c
+    "rm -rf '${ff_report_runs}/compare' && '${ff_cli}' compare '${PROJECT_SOURCE_DIR}/scenarios/cube/scenario.yaml' --engines ode,bullet --every 5 --threads 2 -o '${ff_report_runs}/compare'")
+  set_tests_properties(report_run_design report_run_compare PROPERTIES FIXTURES_SETUP report_runs LABELS integration TIMEOUT 600)
+  add_test(NAME report_browser COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.mjs)
+  set_tests_properties(report_browser PROPERTIES FIXTURES_REQUIRED report_runs LABELS integration TIMEOUT 300
+    ENVIRONMENT "FF_REPORT_DIRS=${ff_report_runs}/design:${ff_report_runs}/compare;FF_REPORT_ARTIFACTS=${CMAKE_BINARY_DIR}/report-artifacts;FF_REPORT_WEB=${PROJECT_SOURCE_DIR}/core/report/web")
+elseif(DEFINED ENV{CI})
+  message(FATAL_ERROR "CI: the report's viewer is not built, so its browser test would not run (bash setup.sh installs its npm packages)")
+endif()

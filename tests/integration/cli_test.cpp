@@ -28,7 +28,7 @@ std::string scen(const std::string& name) { return ff::test::scenario(name).stri
 }  // namespace
 
 TEST(Cli, HelpForEveryCommand) {
-  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers", "scene", "evaluate", "align", "design", "compare"}) {
+  for (const char* c : {"", "plugins", "mesh", "validate", "simulate", "fingers", "scene", "evaluate", "align", "design", "compare", "report"}) {
     const CliRun r = run(std::string(c) + " --help");
     EXPECT_EQ(r.code, 0) << c;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << c;
@@ -169,8 +169,12 @@ TEST(Cli, SimulateRecordsTrajectory) {
   while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) text.append(buf.data(), n);
   std::fclose(f);
   const auto j = nlohmann::json::parse(text);
+  EXPECT_EQ(j["format"], "fingerforge-trajectory");
+  EXPECT_EQ(j["version"], 2);
   EXPECT_GT(j["frames"].size(), 50u);
   EXPECT_EQ(j["frames"][0]["X_WB"].size(), 5u);
+  EXPECT_EQ(j["frames"][0]["X_WB"][1].size(), 7u);  // x y z (mm), qw qx qy qz
+  EXPECT_EQ(j["record"]["outcome"], "success");
 }
 
 TEST(Cli, SimulateBadOffsetAndUnknownEngine) {
