@@ -87,7 +87,7 @@ for (const dir of dirs) {
     if (data.alignment) {
       let clicked = 0;
       for (const ax of data.alignment.axes) {
-        const i = ax.samples.findIndex((s) => s.replay);
+        const i = ax.samples.findLastIndex((s) => s.replay);  // not the first: a click must pick the point under it
         if (i < 0) continue;
         const s = ax.samples[i];
         // the point's position on the page, from the plot's own scales

@@ -112,6 +112,12 @@ function windowRates(outcomes) {
   return out;
 }
 
+// An x range 4 % wider than the data on each side: the sweep's end points stay clickable.
+function padded(u, min, max) {
+  const pad = 0.04 * (max - min || 1);
+  return [min - pad, max + pad];
+}
+
 // One plot per sweep axis: the outcome rates (lines) and every grasp as a point (success at
 // the top band, misaligned in the middle, failure at the bottom); hover names the grasp, a
 // click opens it in the viewer.
@@ -134,7 +140,7 @@ function alignmentPanel() {
     requestAnimationFrame(() => {
       const u = new uPlot({
         width: plotWidth(), height: 240,
-        scales: { x: { time: false }, y: { range: [0, 100] } },
+        scales: { x: { time: false, range: padded }, y: { range: [0, 100] } },
         axes: [{ label: `offset (${ax.unit})` }, { label: '% of grasps' }],
         cursor: { points: { show: false } },
         legend: { show: true },
