@@ -81,7 +81,7 @@ if(FF_REPORT_ASSETS)
   add_test(NAME report_run_design COMMAND sh -c
     "rm -rf '${ff_report_runs}/design' && '${ff_cli}' design '${PROJECT_SOURCE_DIR}/scenarios/cube/scenario.yaml' --method ifm --budget 3 --grasps 6 --align-every 1 --threads 2 -o '${ff_report_runs}/design'")
   add_test(NAME report_run_compare COMMAND sh -c
-    "rm -rf '${ff_report_runs}/compare' && '${ff_cli}' compare '${PROJECT_SOURCE_DIR}/scenarios/cube/scenario.yaml' --engines ode,bullet --every 5 --threads 2 -o '${ff_report_runs}/compare'")
+    "rm -rf '${ff_report_runs}/compare' && '${ff_cli}' compare '${PROJECT_SOURCE_DIR}/scenarios/cube/scenario.yaml' --engines ode,bullet --every 2 --threads 2 -o '${ff_report_runs}/compare'")
   set_tests_properties(report_run_design report_run_compare PROPERTIES FIXTURES_SETUP report_runs LABELS integration TIMEOUT 600)
   add_test(NAME report_browser COMMAND node --test ${CMAKE_CURRENT_SOURCE_DIR}/report/report_browser_test.mjs)
   set_tests_properties(report_browser PROPERTIES FIXTURES_REQUIRED report_runs LABELS integration TIMEOUT 300

@@ -17,6 +17,7 @@
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/number_text.hpp"
 #include "replays.hpp"
+#include "svg_plot.hpp"
 
 #ifndef FF_BUILD_ID
 #define FF_BUILD_ID "unknown"
@@ -50,18 +51,6 @@ std::string base64(std::string_view bytes) {
     out += table[(v >> 12) & 63];
     out += i + 1 < bytes.size() ? table[(v >> 6) & 63] : '=';
     out += '=';
-  }
-  return out;
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
   }
   return out;
 }
@@ -320,7 +309,7 @@ fs::path assets_dir() {
 
 std::string index_html(const nlohmann::json& R) {
   const std::string title = "fingerforge " + R.at("kind").get<std::string>() + " report: " + R.at("summary").at("scenario").get<std::string>();
-  return "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
+  return "<!doctype html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + xml_escape(title) +
          "</title>\n<link rel=\"icon\" href=\"data:,\">\n<link rel=\"stylesheet\" href=\"" + kStyle +
          "\">\n</head>\n<body>\n<div id=\"app\"></div>\n<noscript>This report needs JavaScript.</noscript>\n"
          "<script src=\"report-data.js\"></script>\n<script src=\"" + kBundle + "\"></script>\n</body>\n</html>\n";

@@ -10,18 +10,20 @@
 #include "fingerforge/process.hpp"
 
 namespace ff::cli {
-namespace {
 
-std::string esc(const std::string& s) {
+std::string xml_escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     if (c == '<') o += "&lt;";
     else if (c == '>') o += "&gt;";
     else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
     else o += c;
   }
   return o;
 }
+
+namespace {
 
 std::string num(double v) {
   char b[32];
@@ -39,7 +41,7 @@ std::string svg_plot(const std::string& title, const std::vector<Panel>& panels,
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H
     << "\" font-family=\"sans-serif\" font-size=\"11\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << esc(title) << "</text>\n";
+  o << "<text x=\"" << W / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(title) << "</text>\n";
   for (std::size_t p = 0; p < panels.size(); ++p) {
     const Panel& P = panels[p];
     const int ox = static_cast<int>(p % cols) * pw, oy = head + static_cast<int>(p / cols) * ph;
@@ -50,7 +52,7 @@ std::string svg_plot(const std::string& title, const std::vector<Panel>& panels,
     if (!(xmax > xmin)) xmin -= 1, xmax += 1;
     auto X = [&](double x) { return x0 + (x - xmin) / (xmax - xmin) * (x1 - x0); };
     auto Y = [&](double y) { return y0 - (std::clamp(y, P.y_min, P.y_max) - P.y_min) / (P.y_max - P.y_min) * (y0 - y1); };
-    o << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << oy + 18 << "\" text-anchor=\"middle\" font-size=\"12\">" << esc(P.title)
+    o << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << oy + 18 << "\" text-anchor=\"middle\" font-size=\"12\">" << xml_escape(P.title)
       << "</text>\n";
     o << "<rect x=\"" << x0 << "\" y=\"" << y1 << "\" width=\"" << x1 - x0 << "\" height=\"" << y0 - y1
       << "\" fill=\"none\" stroke=\"#444\"/>\n";
@@ -60,9 +62,9 @@ std::string svg_plot(const std::string& title, const std::vector<Panel>& panels,
       o << "<text x=\"" << x0 - 4 << "\" y=\"" << Y(yv) + 4 << "\" text-anchor=\"end\">" << num(yv) << "</text>";
       o << "<text x=\"" << X(xv) << "\" y=\"" << y0 + 14 << "\" text-anchor=\"middle\">" << num(xv) << "</text>\n";
     }
-    o << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 30 << "\" text-anchor=\"middle\">" << esc(P.x_label) << "</text>\n";
+    o << "<text x=\"" << (x0 + x1) / 2 << "\" y=\"" << y0 + 30 << "\" text-anchor=\"middle\">" << xml_escape(P.x_label) << "</text>\n";
     o << "<text transform=\"translate(" << ox + 12 << ',' << (y0 + y1) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-      << esc(P.y_label) << "</text>\n";
+      << xml_escape(P.y_label) << "</text>\n";
     for (const Series& s : P.series) {
       o << "<polyline fill=\"none\" stroke=\"" << s.colour << "\" stroke-width=\"1.6\" points=\"";
       for (std::size_t i = 0; i < s.x.size(); ++i) o << num(X(s.x[i])) << ',' << num(Y(s.y[i])) << ' ';
@@ -73,7 +75,7 @@ std::string svg_plot(const std::string& title, const std::vector<Panel>& panels,
     int lx = 10;
     for (const Series& s : panels[0].series) {
       o << "<line x1=\"" << lx << "\" x2=\"" << lx + 20 << "\" y1=\"" << H - 10 << "\" y2=\"" << H - 10 << "\" stroke=\"" << s.colour
-        << "\" stroke-width=\"2\"/><text x=\"" << lx + 24 << "\" y=\"" << H - 6 << "\">" << esc(s.label) << "</text>\n";
+        << "\" stroke-width=\"2\"/><text x=\"" << lx + 24 << "\" y=\"" << H - 6 << "\">" << xml_escape(s.label) << "</text>\n";
       lx += 40 + 7 * static_cast<int>(s.label.size());
     }
   }

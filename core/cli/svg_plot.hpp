@@ -17,6 +17,9 @@ struct Panel {
   std::vector<Series> series;
 };
 
+/// Text for SVG or HTML: < > & and " as entities.
+std::string xml_escape(const std::string& s);
+
 /// The SVG document of the panels laid out in a grid of `columns`.
 std::string svg_plot(const std::string& title, const std::vector<Panel>& panels, int columns = 3);
 

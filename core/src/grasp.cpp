@@ -298,6 +298,15 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
   auto pair_is = [](const Contact& c, auto pa, auto pb) { return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a)); };
   auto is_object = [](int b) { return b == kObject; };
 
+  // A trajectory frame for the sink: every body's pose, and the contacts of the last step.
+  auto record_frame = [&](bool with_contacts) {
+    TrajectoryFrame f;
+    f.t_s = t;
+    f.phase = phase;
+    for (int b = 0; b <= kRight; ++b) f.X_WB.push_back(w->body_state(b).X_WB);
+    if (with_contacts) f.contacts = w->contacts();
+    sink(f);
+  };
   // One step plus every check that turns trouble into a recorded failure.
   auto step = [&]() {
     w->step();
@@ -324,14 +333,7 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       if (phase == "approach" && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
         throw Failure{std::string(reason::kCollision) + ": gripper crashed into the object (approach)"};
     }
-    if (sink && rec.steps % 10 == 0) {
-      TrajectoryFrame f;
-      f.t_s = t;
-      f.phase = phase;
-      for (int b = 0; b <= kRight; ++b) f.X_WB.push_back(w->body_state(b).X_WB);
-      f.contacts = w->contacts();
-      sink(f);
-    }
+    if (sink && rec.steps % 10 == 0) record_frame(true);
   };
   // Moves the base along a world direction with a C1 profile, stepping until it arrives.
   auto move_base = [&](const Vec3& dir_W, double distance, double speed) {
@@ -351,6 +353,9 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     } catch (const std::invalid_argument& e) {
       throw InputError(s.file.string() + ": engine." + std::string(e.what()));
     }
+    // The placed world as the trajectory's first frame (no step yet, so no contacts): a grasp
+    // refused right here still shows where the gripper was.
+    if (sink) record_frame(false);
     // 1. Placed, fingers open: anything of the gripper inside the object or fixture? Decided
     // by the same fields that make the contacts, identical for every engine.
     {

@@ -157,6 +157,21 @@ TEST(Cli, SimulateBracketOffsetDownIsCollision) {
   EXPECT_EQ(j["reason"].get<std::string>().substr(0, 9), "collision");
 }
 
+// A grasp that fails before its 10th step still has a trajectory: the placed world (frame 0),
+// which the report shows for collisions at placement.
+TEST(Cli, RecordOfAGraspThatFailsAtOnceStartsWithThePlacedWorld) {
+  ff::test::TempDir dir;
+  const CliRun r = run("simulate --json --offset z=30 --record " + (dir / "traj.json").string() + " " + scen("cube"));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["outcome"], "failure");
+  std::ifstream in(dir / "traj.json");
+  const auto j = nlohmann::json::parse(std::string(std::istreambuf_iterator<char>(in), {}));
+  ASSERT_GE(j["frames"].size(), 1u);
+  EXPECT_EQ(j["frames"][0]["phase"], "place");
+  EXPECT_EQ(j["frames"][0]["t_s"], 0.0);
+  EXPECT_EQ(j["frames"][0]["X_WB"].size(), 5u);
+}
+
 TEST(Cli, SimulateRecordsTrajectory) {
   ff::test::TempDir dir;
   const CliRun r = run("simulate --record " + (dir / "traj.json").string() + " " + scen("cube"));

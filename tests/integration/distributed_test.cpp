@@ -75,8 +75,14 @@ std::string comparable(const fs::path& p) {
 // Every file of `a` is in `b` with the same content (and no more files).
 void expect_same_outputs(const fs::path& a, const fs::path& b) {
   std::vector<std::string> names_a, names_b;
-  for (const auto& e : fs::directory_iterator(a)) names_a.push_back(e.path().filename().string());
-  for (const auto& e : fs::directory_iterator(b)) names_b.push_back(e.path().filename().string());
+  // source.json and report/ hold the run's date, command line (its -o folder) and wall time;
+  // everything they show comes from the files compared here (replays/ and scene/ among them).
+  auto listed = [](const fs::path& d, std::vector<std::string>& names) {
+    for (const auto& e : fs::directory_iterator(d))
+      if (e.path().filename() != "source.json" && e.path().filename() != "report") names.push_back(e.path().filename().string());
+  };
+  listed(a, names_a);
+  listed(b, names_b);
   std::sort(names_a.begin(), names_a.end());
   std::sort(names_b.begin(), names_b.end());
   ASSERT_FALSE(names_a.empty()) << a;

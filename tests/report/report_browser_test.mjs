@@ -34,7 +34,7 @@ async function open(dir) {
   const page = await browser.newPage({ viewport: { width: 1000, height: 900 } });
   const problems = [];
   page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
-  page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+  page.on('pageerror', (e) => problems.push('page error: ' + e.message + ' at ' + (e.stack || '').split('\n').slice(1, 3).join(' | ')));
   page.on('requestfailed', (r) => problems.push('failed request: ' + r.url() + ' ' + (r.failure()?.errorText ?? '')));
   const index = path.join(dir, 'report', 'index.html');
   assert.ok(fs.existsSync(index), index + ' not written');

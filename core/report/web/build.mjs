@@ -9,6 +9,6 @@ const out = process.argv[2];
 if (!out) { console.error('usage: node build.mjs OUT_DIR'); process.exit(2); }
 await build({
   entryPoints: [path.join(here, 'src/report.js')],
-  bundle: true, format: 'iife', minify: true, target: 'es2020', legalComments: 'eof',
+  bundle: true, format: 'iife', minify: process.env.FF_REPORT_DEBUG ? false : true, target: 'es2020', legalComments: 'eof',
   outfile: path.join(out, 'fingerforge-report.js'), logLevel: 'warning',
 });

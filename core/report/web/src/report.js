@@ -219,7 +219,7 @@ function comparePanel() {
       const data = [ss.map((s) => s.offset), ...engines.map((e) => windowRates(ss.map((s) => s.outcomes[e])).success)];
       requestAnimationFrame(() => {
         plots['compare-' + axis] = new uPlot({
-          width: plotWidth(), height: 220, scales: { x: { time: false }, y: { range: [0, 100] } },
+          width: plotWidth(), height: 220, scales: { x: { time: false, range: padded }, y: { range: [0, 100] } },
           axes: [{ label: `offset (${ss[0].unit})` }, { label: 'success %' }],
           series: [{ label: 'offset' }, ...engines.map((e, i) => ({ label: e, stroke: colours[i % 4], width: 2 }))],
         }, data, box);
@@ -340,6 +340,10 @@ class Viewer {
     for (const f of r.frames) for (const c of f.contacts) fmax = Math.max(fmax, Math.hypot(c[3], c[4], c[5]));
     this.mmPerN = (0.3 * this.sceneSize) / fmax;
     const rec = r.record;
+    if (!r.frames.length) {  // a trajectory file always has the placed world; guard all the same
+      this.info.textContent = `${r.label}: no frames recorded`;
+      return;
+    }
     this.info.textContent = `${r.label}: ${rec.outcome}${rec.reason ? ' (' + rec.reason + ')' : ''}` +
       (rec.outcome !== 'failure' ? `, pose error ${fmt(rec.pose_error_mm)} mm / ${fmt(rec.pose_error_deg)}°` : '') +
       ` — ${r.frames.length} frames over ${fmt(r.frames[r.frames.length - 1].t_s, 2)} s simulated; arrows: force on the object, ` +
