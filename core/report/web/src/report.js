@@ -364,13 +364,23 @@ class Viewer {
         const p = new THREE.Vector3(c[0], c[1], c[2]);
         const force = new THREE.Vector3(c[3], c[4], c[5]);
         const colour = c[6] === 0 ? '#2060d0' : '#d03020';  // fixture contacts blue, finger contacts red
-        const dot = new THREE.Mesh(new THREE.SphereGeometry(0.012 * this.sceneSize * 0.5, 8, 6),
-          new THREE.MeshBasicMaterial({ color: colour }));
+        // drawn over everything (no depth test): contacts sit between bodies, where the
+        // bodies' own surfaces would hide them
+        const dot = new THREE.Mesh(new THREE.SphereGeometry(0.008 * this.sceneSize, 8, 6),
+          new THREE.MeshBasicMaterial({ color: colour, depthTest: false }));
         dot.position.copy(p);
+        dot.renderOrder = 10;
         this.contacts.add(dot);
         const len = force.length() * this.mmPerN;
-        if (len > 0.01 * this.sceneSize)
-          this.contacts.add(new THREE.ArrowHelper(force.clone().normalize(), p, len, colour, 0.2 * len, 0.1 * len));
+        if (len > 0.01 * this.sceneSize) {
+          const arrow = new THREE.ArrowHelper(force.clone().normalize(), p, len, colour, 0.2 * len, 0.1 * len);
+          arrow.line.material.depthTest = false;
+          arrow.cone.material.depthTest = false;
+          arrow.renderOrder = 10;
+          arrow.line.renderOrder = 10;
+          arrow.cone.renderOrder = 10;
+          this.contacts.add(arrow);
+        }
       }
     }
     this.render();
