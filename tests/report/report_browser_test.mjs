@@ -66,6 +66,7 @@ for (const dir of dirs) {
   const name = path.basename(dir);
   test(`report of ${name}: loads cleanly, draws the scene, replays and opens clicked grasps`, async () => {
     const { page, problems } = await open(dir);
+    assert.deepEqual(problems, [], 'while loading');
     const data = await page.evaluate(() => window.ffReport.data);
     assert.ok(data.replay_order.length > 0, 'no replay in the report');
 
