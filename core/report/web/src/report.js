@@ -145,9 +145,9 @@ function alignmentPanel() {
         cursor: { points: { show: false } },
         legend: { show: true },
         series: [{ label: 'offset' },
-          { label: 'success %', stroke: OUTCOME_COLOUR.success, width: 2 },
-          { label: 'misaligned %', stroke: OUTCOME_COLOUR.misaligned, width: 2 },
-          { label: 'failure %', stroke: OUTCOME_COLOUR.failure, width: 2 },
+          { label: 'success %', stroke: OUTCOME_COLOUR.success, width: 2, points: { show: false } },
+          { label: 'misaligned %', stroke: OUTCOME_COLOUR.misaligned, width: 2, points: { show: false } },
+          { label: 'failure %', stroke: OUTCOME_COLOUR.failure, width: 2, points: { show: false } },
           ...['success', 'misaligned', 'failure'].map((o) => ({
             label: o, stroke: OUTCOME_COLOUR[o], paths: () => null, points: { show: true, size: 7, fill: OUTCOME_COLOUR[o] } })),
           { label: 'replay recorded', stroke: '#222', paths: () => null, points: { show: true, size: 13, width: 1.5, fill: 'transparent' } }],
