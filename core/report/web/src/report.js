@@ -210,7 +210,8 @@ function comparePanel() {
   }
   // success rate against offset per engine (alignment experiment)
   if (C.samples && C.samples.length) {
-    const axes = [...new Set(C.samples.map((s) => s.axis))];
+    // sweeps only: the evaluation experiment's grasps have no offset to plot against
+    const axes = [...new Set(C.samples.filter((s) => s.axis !== 'evaluation').map((s) => s.axis))];
     const colours = ['#1f4e9c', '#c0392b', '#2a9d3f', '#8e44ad'];
     for (const axis of axes) {
       const ss = C.samples.filter((s) => s.axis === axis);
