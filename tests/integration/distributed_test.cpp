@@ -122,6 +122,14 @@ bool have_mpi() {
 #endif
 }
 
+// The text without its "report: PATH" line.
+std::string without_report_path(std::string text) {
+  const std::size_t b = text.find("report: ");
+  if (b == std::string::npos) return text;
+  const std::size_t e = text.find('\n', b);
+  return text.erase(b, e == std::string::npos ? std::string::npos : e - b + 1);
+}
+
 }  // namespace
 
 #define REQUIRE_MPI()                                                                          \
@@ -136,8 +144,9 @@ TEST(Distributed, EvaluateUnderMpiIsByteIdenticalToThreads) {
   ASSERT_EQ(one.code, 0) << one.err;
   const Outcome mpi = sh(kMpirun + kBin + args + (d / "mpi").string());
   ASSERT_EQ(mpi.code, 0) << mpi.err;
-  // stdout too, but for the wall time in its first line ("...: 12.8 s")
-  EXPECT_EQ(without_wall_time(one.out), without_wall_time(mpi.out));
+  // stdout too, but for the wall time in its first line ("...: 12.8 s") and the report's path
+  // in its last (it names the -o folder)
+  EXPECT_EQ(without_report_path(without_wall_time(one.out)), without_report_path(without_wall_time(mpi.out)));
   expect_same_outputs(d / "threads", d / "mpi");
 }
 
