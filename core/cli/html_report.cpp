@@ -249,7 +249,7 @@ nlohmann::json report_data(const fs::path& dir) {
                        {"fingers", src.at("fingers")},
                        {"build", src.at("build")},
                        {"written (UTC)", src.at("created_utc")},
-                       {"wall time (s)", src.at("timings").at("wall_s")},
+                       {"wall time (s)", std::round(src.at("timings").at("wall_s").get<double>() * 10) / 10},
                        {"threads", src.at("timings").at("threads").get<int>() == 0 ? nlohmann::json("all cores")
                                                                                    : src.at("timings").at("threads")}};
   std::string headline;
