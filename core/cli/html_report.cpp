@@ -72,12 +72,6 @@ std::string utc_now() {
   return b;
 }
 
-nlohmann::json pose7(const Pose& X) {
-  const Eigen::Quaterniond q(X.linear());
-  const Vec3 p = X.translation() * 1e3;
-  return {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
-}
-
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> out(1);
   for (char c : line) {
@@ -353,20 +347,13 @@ void add_sweep_replay(const fs::path& dir, const std::string& term) {
   for (const GraspSample& g : sweep_grasps(session.scenario.X_OT_nominal, session.scenario.sweeps))
     if (g.axis == axis && (!sample || std::abs(g.offset - row_offset) < std::abs(sample->offset - row_offset))) sample = g;
   if (!sample) throw InputError("--replay: the scenario " + o.scenario + " has no sweep along '" + axis + "' any more");
-  const std::vector<ReplayRequest> req = sweep_replays({*sample}, {GraspRecord{}});
-  ReplayRequest r = req.front();
-  r.id = sweep_replay_id(axis, *row);
-  r.grasp["row"] = *row;
+  const ReplayRequest r{sweep_replay_id(axis, *row), "",
+                        {{"kind", "sweep"}, {"axis", axis}, {"offset", sample->offset}, {"row", *row}}, sample->X_OT};
   GraspRecord rec;
-  const nlohmann::json traj = record_trajectory(session, r, &rec);
-  nlohmann::json fixed = traj;
-  char label[200];
-  std::snprintf(label, sizeof label, "sweep %s = %g %s (%s%s%s)", axis.c_str(), sample->offset, axis.size() == 3 ? "deg" : "mm",
-                to_string(rec.outcome), rec.outcome == Outcome::Failure ? ", " : "",
-                rec.outcome == Outcome::Failure ? rec.reason_class().c_str() : "");
-  fixed["label"] = label;
+  nlohmann::json traj = record_trajectory(session, r, &rec);
+  traj["label"] = sweep_label(axis, sample->offset, rec);  // known once simulated
   fs::create_directories(dir / "replays");
-  write_file_atomic(dir / "replays" / (r.id + ".json"), fixed.dump() + "\n");
+  write_file_atomic(dir / "replays" / (r.id + ".json"), traj.dump() + "\n");
   std::printf("replay of %s = %g recorded: %s (the run's table says %s)\n", axis.c_str(), sample->offset, to_string(rec.outcome),
               outcome.c_str());
   if (outcome != to_string(rec.outcome))

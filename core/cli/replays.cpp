@@ -19,13 +19,6 @@ namespace {
 // far below what a replay shows) and identical between identical runs.
 double rounded(double v, double unit) { return std::round(v / unit) * unit; }
 
-nlohmann::json pose7(const Pose& X) {
-  const Eigen::Quaterniond q(X.linear());
-  const Vec3 p = X.translation() * units::kMToMm;
-  return {rounded(p.x(), 1e-4), rounded(p.y(), 1e-4), rounded(p.z(), 1e-4), rounded(q.w(), 1e-7),
-          rounded(q.x(), 1e-7), rounded(q.y(), 1e-7), rounded(q.z(), 1e-7)};
-}
-
 nlohmann::json contact_row(const Contact& c) {
   const Vec3 p = c.p_W * units::kMToMm;
   return {c.body_a, c.body_b, rounded(p.x(), 1e-4), rounded(p.y(), 1e-4), rounded(p.z(), 1e-4),
@@ -34,14 +27,22 @@ nlohmann::json contact_row(const Contact& c) {
           rounded(c.f_a_W.z(), 1e-4)};
 }
 
-std::string axis_label(const nlohmann::json& g) {
-  char b[120];
-  std::snprintf(b, sizeof b, "%s = %g %s", g.at("axis").get<std::string>().c_str(), g.at("offset").get<double>(),
-                g.at("axis").get<std::string>().size() == 3 ? "deg" : "mm");
-  return b;
+}  // namespace
+
+nlohmann::json pose7(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  const Vec3 p = X.translation() * units::kMToMm;
+  return {rounded(p.x(), 1e-4), rounded(p.y(), 1e-4), rounded(p.z(), 1e-4), rounded(q.w(), 1e-7),
+          rounded(q.x(), 1e-7), rounded(q.y(), 1e-7), rounded(q.z(), 1e-7)};
 }
 
-}  // namespace
+std::string sweep_label(const std::string& axis, double offset, const GraspRecord& r) {
+  char b[160];
+  std::snprintf(b, sizeof b, "sweep %s = %g %s (%s%s%s)", axis.c_str(), offset, axis.size() == 3 ? "deg" : "mm",
+                to_string(r.outcome), r.outcome == Outcome::Failure ? ", " : "",
+                r.outcome == Outcome::Failure ? r.reason_class().c_str() : "");
+  return b;
+}
 
 nlohmann::json record_trajectory(const Session& session, const ReplayRequest& request, GraspRecord* record) {
   nlohmann::json frames = nlohmann::json::array();
@@ -153,9 +154,7 @@ std::vector<ReplayRequest> sweep_replays(const std::vector<GraspSample>& samples
       if (!p.set) continue;
       const GraspRecord& r = records[p.i];
       nlohmann::json g{{"kind", "sweep"}, {"axis", axis}, {"offset", samples[p.i].offset}, {"row", p.k}};
-      std::string label = "sweep " + axis_label(g) + " (" + to_string(r.outcome);
-      if (r.outcome == Outcome::Failure) label += ", " + r.reason_class();
-      out.push_back({sweep_replay_id(axis, p.k), label + ")", g, samples[p.i].X_OT});
+      out.push_back({sweep_replay_id(axis, p.k), sweep_label(axis, samples[p.i].offset, r), g, samples[p.i].X_OT});
     }
   return out;
 }

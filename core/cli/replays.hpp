@@ -48,6 +48,10 @@ std::vector<ReplayRequest> evaluation_replays(const std::vector<Pose>& grasps, c
 /// Per sweep axis, one grasp of each outcome: success farthest from the nominal, misaligned
 /// and failure nearest to it. Ids "align-AXIS-K", K the grasp's row among its axis's rows.
 std::vector<ReplayRequest> sweep_replays(const std::vector<GraspSample>& samples, const std::vector<GraspRecord>& records);
+/// A pose as [x, y, z (mm), qw, qx, qy, qz], rounded as trajectory files keep it.
+nlohmann::json pose7(const Pose& X);
+/// "sweep x = 1.5 mm (failure, dropped)": a sweep grasp's replay label.
+std::string sweep_label(const std::string& axis, double offset, const GraspRecord& r);
 /// The id of the K-th grasp along `axis` in a sweep table.
 std::string sweep_replay_id(const std::string& axis, std::size_t k);
 
