@@ -3,10 +3,14 @@
 #include "common.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/finger_design.hpp"
+#include "fingerforge/fingers.hpp"
+#include "fingerforge/grasp.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/registry.hpp"
 #include "fingerforge/scenario.hpp"
 #include "fingerforge/units.hpp"
+
+#include <chrono>
 
 namespace ff::cli {
 
@@ -34,6 +38,36 @@ Command add_validate_command(CLI::App& app) {
                 throw InputError(s.file.string() + ": fingers.method: " + e.what());
               }
             }
+
+            // The contact geometry every grasp uses (docs/engines.md): each solid's distance field
+            // and surface samples, built here once as a grasp would (the base fingers stand for
+            // generated ones), with what it holds in memory.
+            const auto t0 = std::chrono::steady_clock::now();
+            const GraspModel model = compile_model(s, base_fingers(s), &object);
+            const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            const FieldSettings& fs = s.contact.field;
+            nlohmann::json solids = nlohmann::json::array();
+            std::size_t total_bytes = 0;
+            const std::pair<const char*, const SolidField*> fields[] = {{"object", model.object_field.get()},
+                                                                        {"fixture", model.fixture_field.get()},
+                                                                        {"left finger (base)", model.left_field.get()},
+                                                                        {"right finger (base)", model.right_field.get()},
+                                                                        {"gripper body", model.base_field.get()}};
+            for (const auto& [name, f] : fields) {
+              if (!f) continue;
+              total_bytes += f->memory_bytes();
+              solids.push_back({{"solid", name},
+                                {"samples", f->samples().size()},
+                                {"active_voxels", f->active_voxels()},
+                                {"memory_mib", static_cast<double>(f->memory_bytes()) / (1024.0 * 1024.0)}});
+            }
+            const nlohmann::json contact{{"voxel_mm", fs.voxel_m * kMToMm},
+                                         {"sample_spacing_mm", fs.sample_spacing_m * kMToMm},
+                                         {"interior_band_mm", fs.interior_band_m * kMToMm},
+                                         {"points_per_pair", s.contact.points_per_pair},
+                                         {"solids", solids},
+                                         {"memory_mib", static_cast<double>(total_bytes) / (1024.0 * 1024.0)},
+                                         {"build_s", build_s}};
 
             nlohmann::json sweeps = nlohmann::json::object();
             for (const auto& ax : s.sweeps) {
@@ -76,6 +110,7 @@ Command add_validate_command(CLI::App& app) {
                   {"sweep_grasps", s.sweep_grasp_count()},
                   {"evaluation_grasps", s.quality.evaluation.grasps},
                   {"robustness_grasps", s.quality.robustness.grasps}}},
+                {"contact_geometry", contact},
                 {"quality_weights", s.quality.weights},
                 {"seed", s.seed}};
             if (s.fingers.pfo) {
@@ -105,6 +140,13 @@ Command add_validate_command(CLI::App& app) {
             std::printf("  fingers: left %s, right %s, method %s\n", out["fingers"]["left"].dump().c_str(),
                         out["fingers"]["right"].dump().c_str(), s.fingers.method.c_str());
             std::printf("  nominal grasp (TCP in object): %s\n", out["nominal_grasp"].dump().c_str());
+            std::printf("  contact geometry: voxel %.3g mm, samples %.3g mm apart, interior band %.3g mm, %d points per pair;"
+                        " %.1f MiB in %.2f s\n",
+                        fs.voxel_m * kMToMm, fs.sample_spacing_m * kMToMm, fs.interior_band_m * kMToMm, s.contact.points_per_pair,
+                        static_cast<double>(total_bytes) / (1024.0 * 1024.0), build_s);
+            for (const auto& j : solids)
+              std::printf("    %-20s %7zu samples %9zu voxels %7.2f MiB\n", j["solid"].get<std::string>().c_str(),
+                          j["samples"].get<std::size_t>(), j["active_voxels"].get<std::size_t>(), j["memory_mib"].get<double>());
             std::printf("  engine: %s\n", s.engine.name.c_str());
             std::printf("  experiments: %d sweep grasps (", s.sweep_grasp_count());
             bool first = true;

@@ -415,8 +415,28 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     phase = "lift";
     move_base(Vec3::UnitZ(), P.lift_distance_m, P.lift_speed_m_s);
     phase = "hold";
+    // Which finger touched the object at the end of the hold is judged over the last
+    // kTouchWindow steps, not from the last step alone: a rigid-contact solver (Bullet's
+    // sequential impulses) can push a resting contact exactly out of penetration, so its points
+    // vanish for a step and come back in the next (a peg held between flat fingers: 1–8 points
+    // step to step). An object that really left a finger does not touch it for the whole window.
+    // The contacts at hold are those of the last step in which both fingers touched.
+    constexpr long kTouchWindow = 20;
     const long hold_steps = std::lround(P.hold_s / dt);
-    for (long i = 0; i < hold_steps; ++i) step();
+    long last_touch[2] = {-1, -1};
+    for (long i = 0; i < hold_steps; ++i) {
+      step();
+      bool touch_now[2] = {false, false};
+      for (const Contact& c : w->contacts())
+        if (pair_is(c, finger, is_object)) touch_now[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
+      for (int f = 0; f < 2; ++f)
+        if (touch_now[f]) last_touch[f] = i;
+      if (touch_now[0] && touch_now[1]) {
+        rec.contacts_at_hold.clear();
+        for (const Contact& c : w->contacts())
+          if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
+      }
+    }
     // 6. Classify.
     const Pose X_WO = w->body_state(kObject).X_WB;
     const Pose X_WT = w->body_state(kBase).X_WB * m.X_TG.inverse();
@@ -425,12 +445,14 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     const double slip = (rec.X_TO_final * p_OQ).norm();
     rec.slip_m = slip;
     bool on_fixture = false;
-    for (const Contact& c : w->contacts()) {
+    for (const Contact& c : w->contacts())
       if (pair_is(c, is_object, env)) on_fixture = true;
-      if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
+    const bool touch_hold[2] = {last_touch[0] >= hold_steps - kTouchWindow, last_touch[1] >= hold_steps - kTouchWindow};
+    if (!touch_hold[0] || !touch_hold[1]) {  // dropped: what touched in the last step
+      rec.contacts_at_hold.clear();
+      for (const Contact& c : w->contacts())
+        if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
     }
-    bool touch_hold[2] = {false, false};
-    for (const Contact& c : rec.contacts_at_hold) touch_hold[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
     if (slip > P.drop_distance_m || on_fixture || !touch_hold[0] || !touch_hold[1]) {
       std::ostringstream os;
       os << reason::kDropped << ": ";

@@ -156,6 +156,63 @@ std::vector<SurfaceSample> surface_samples(const TriMesh& mesh, double spacing) 
   return out;
 }
 
+// Merges samples so that their density is that of the spacing whatever the triangulation of
+// a flat region: a finely tessellated face (an imprint's half-millimetre cells, a subdivided
+// box) gets one sample per triangle above, several per spacing², and so several times the
+// probes and contact points of the same face meshed coarsely. The samples that stand for less
+// than half a spacing² (those of small triangles; a large face's grid keeps its regular
+// pattern) are bucketed in cubes of the spacing; within a cube, those whose normals agree
+// within 0.5° (coplanar faces) become one sample carrying their summed area, at the member
+// nearest their area-weighted mean, with its face normal. Curved surfaces, whose facets turn
+// by more, keep a sample per facet: the deepest point of a sphere pressed on a plane has to be
+// found within a tenth of a millimetre for its normal to be within 0.5° (r = 10 mm). Buckets
+// and groups are visited in the order of their first member: the result is deterministic.
+std::vector<SurfaceSample> merge_samples(const std::vector<SurfaceSample>& raw, double spacing) {
+  struct Group {
+    std::vector<int> members;
+  };
+  std::map<std::array<long, 3>, std::vector<int>> bucket_groups;  // cube → its groups
+  std::vector<Group> groups;
+  const double cos_coplanar = std::cos(0.5 * 3.14159265358979323846 / 180);
+  std::vector<SurfaceSample> out;
+  for (int i = 0; i < static_cast<int>(raw.size()); ++i) {
+    if (raw[i].area_m2 >= 0.5 * spacing * spacing) {
+      out.push_back(raw[i]);
+      continue;
+    }
+    const Vec3& p = raw[i].p_B;
+    const std::array<long, 3> cube{std::lround(std::floor(p.x() / spacing)), std::lround(std::floor(p.y() / spacing)),
+                                   std::lround(std::floor(p.z() / spacing))};
+    std::vector<int>& in_cube = bucket_groups[cube];
+    int g = -1;
+    for (int c : in_cube)
+      if (raw[groups[c].members.front()].n_B.dot(raw[i].n_B) >= cos_coplanar) {
+        g = c;
+        break;
+      }
+    if (g < 0) {
+      g = static_cast<int>(groups.size());
+      groups.emplace_back();
+      in_cube.push_back(g);
+    }
+    groups[g].members.push_back(i);
+  }
+  for (const Group& g : groups) {
+    double area = 0;
+    Vec3 mean = Vec3::Zero();
+    for (int i : g.members) {
+      area += raw[i].area_m2;
+      mean += raw[i].area_m2 * raw[i].p_B;
+    }
+    mean /= area;
+    int best = g.members.front();
+    for (int i : g.members)
+      if ((raw[i].p_B - mean).squaredNorm() < (raw[best].p_B - mean).squaredNorm()) best = i;
+    out.push_back({raw[best].p_B, raw[best].n_B, area});
+  }
+  return out;
+}
+
 // Marks the samples within `band` of a sharp edge: an edge whose two faces' normals differ by
 // more than 30°. Edges are bucketed on a grid of cell `band`, so each sample looks at the
 // edges of its 27 neighbouring cells only.
@@ -272,7 +329,7 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
         f->coarse_[idx++] = v <= -inside_background ? -std::numeric_limits<float>::infinity() : static_cast<float>(v - h);
       }
 
-  f->samples_ = surface_samples(mesh, set.sample_spacing_m);
+  f->samples_ = merge_samples(surface_samples(mesh, set.sample_spacing_m), set.sample_spacing_m);
   if (f->samples_.empty()) throw InputError("contact geometry: the mesh has no triangle of non-zero area");
   mark_edge_samples(mesh, std::max(set.sample_spacing_m, 5 * set.voxel_m), f->samples_);
   for (const SurfaceSample& smp : f->samples_) f->sample_radius_m_ = std::max(f->sample_radius_m_, smp.p_B.norm());

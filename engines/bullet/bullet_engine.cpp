@@ -43,10 +43,19 @@ struct Settings {
   double coupling_stiffness = 1e3;
   double coupling_damping = 20;
   bool split_impulse = true;
+  // Penetration shallower than this is not corrected (Bullet's linear slop). Off by default, and
+  // a known open trade-off: the ERP push-out of a wedged part's shallow resting contacts, every
+  // step along both flanks' normals, walks a peg jammed in a 30° V-groove at μ = 0.8 (tan 30° <
+  // μ: it must stay put) 1.35 of its 3 mm to the groove's bottom; a slop of 0.01–0.03 mm holds
+  // it there (within 0.11 mm), but then a block on an incline slides at 0.25 instead of
+  // 0.55 m/s² (Coulomb). ERP 0.02 does the same (2.84 mm; incline too slow); 2000 iterations
+  // 1.93 mm: the iterations do not converge to the wedged solution.
+  double linear_slop_m = 0.0;
 
   static std::map<std::string, std::string> defaults() {
     return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
-            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"}};
+            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
+            {"linear_slop_mm", "0"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -58,6 +67,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "split_impulse") split_impulse = num(0, 1) != 0;
+      else if (k == "linear_slop_mm") linear_slop_m = num(0, 1) * 1e-3;
       else throw unknown_setting("bullet", k, defaults());
     }
   }
@@ -89,6 +99,7 @@ class BulletWorld final : public World {
     info.m_erp = set_.erp;
     info.m_erp2 = set_.erp;
     info.m_splitImpulse = set_.split_impulse;
+    info.m_linearSlop = set_.linear_slop_m;
     // friction directions fixed per contact point (see inject_contacts), with warm starting
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING | SOLVER_USE_WARMSTARTING;
     info.m_warmstartingFactor = set_.warmstarting_factor;

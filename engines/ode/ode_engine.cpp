@@ -156,12 +156,40 @@ class OdeWorld final : public World {
     dBodySetAngularVel(b, 0, 0, 0);
   }
 
+  // One step, solved again until its friction obeys Coulomb's law at every contact.
+  //
+  // ODE's direct solver bounds a contact's friction by μ times the normal force that contact has
+  // when its friction rows enter the LCP, which is the normal force of the problem without
+  // friction. Where friction itself raises the normal forces — a part wedged between slanted
+  // faces, jammed in a V-groove — that bound is far too small: a peg in a 30° V-groove slid to
+  // its bottom at μ = 1.5 (tan 30° = 0.58, so it must stay put), with 3 of 8 points carrying
+  // friction and no normal force. So each contact's friction is given an explicit force bound
+  // (ODE's constant-limit mode) of μ times its normal force: first the one of last step's
+  // nearest point of the same pair (ODE's own pyramid for a new point), then, while some contact
+  // is off Coulomb's law — friction above μ·N, or slipping with friction below μ·N — the step is
+  // taken again from the same state with the bounds set from the normal forces just solved
+  // (at most kMaxPasses solves; a held part needs one, a wedge closing two to four).
+  static constexpr int kMaxPasses = 4;
   void step() override {
     if (desc_.base >= 0) drive_fingers();
     collide();
-    dWorldStep(world_, desc_.time_step_s);
-    read_forces();
-    dJointGroupEmpty(contact_group_);
+    if (points_.empty()) {
+      dWorldStep(world_, desc_.time_step_s);
+      remember_bounds();
+      return;
+    }
+    save_state();
+    warm_bounds();
+    for (int pass = 0;; ++pass) {
+      for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
+      dWorldStep(world_, desc_.time_step_s);
+      read_forces();
+      dJointGroupEmpty(contact_group_);
+      if (pass + 1 >= kMaxPasses || coulomb_holds()) break;
+      restore_state();
+      if (desc_.base >= 0) drive_fingers();
+    }
+    remember_bounds();
   }
   BodyState body_state(int id) const override {
     BodyState s;
@@ -245,45 +273,146 @@ class OdeWorld final : public World {
     // joint feedback must keep its address through the step: sized before any joint is made
     feedback_.assign(points_.size(), dJointFeedback{});
     reversed_.assign(points_.size(), false);
-    for (const ContactPoint& p : points_) add_joint(p);
+    jointed_.assign(points_.size(), false);
+    for (const ContactPoint& p : points_) {
+      Contact c;
+      c.body_a = p.body_a;
+      c.body_b = p.body_b;
+      c.p_W = p.p_W;
+      c.n_W = p.n_W;
+      c.depth_m = p.depth_m;
+      contacts_.push_back(c);
+    }
   }
 
-  void add_joint(const ContactPoint& p) {
+  // Point i of this step's manifold as a contact joint; its friction bounded by bound_N_[i]
+  // (ODE's own pyramid μ·N while that is negative: a point new this step).
+  void add_joint(const ContactPoint& p, std::size_t i) {
     dBodyID b1 = p.body_a < 0 ? nullptr : bodies_[p.body_a], b2 = p.body_b < 0 ? nullptr : bodies_[p.body_b];
     const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
-    Contact c;
-    c.body_a = p.body_a;
-    c.body_b = p.body_b;
-    c.p_W = p.p_W;
-    c.n_W = p.n_W;
-    c.depth_m = p.depth_m;
-    contacts_.push_back(c);
     if (!dyn1 && !dyn2) return;
+    jointed_[i] = true;
     dContact ct{};
     for (int a = 0; a < 3; ++a) {
       ct.geom.pos[a] = p.p_W[a];
       ct.geom.normal[a] = p.n_W[a];  // ODE: the normal points into body 1 from body 2, as ours
     }
     ct.geom.depth = p.depth_m;
-    ct.surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
+    const bool pyramid = bound_N_[i] < 0;
+    ct.surface.mode = (pyramid ? dContactApprox1 : 0) | dContactSoftERP | dContactSoftCFM;
     if (desc_.material.restitution > 0) {
       ct.surface.mode |= dContactBounce;
       ct.surface.bounce = desc_.material.restitution;
       ct.surface.bounce_vel = 0.01;
     }
-    ct.surface.mu = desc_.mu_between(p.body_a, p.body_b);
+    ct.surface.mu = pyramid ? desc_.mu_between(p.body_a, p.body_b) : bound_N_[i];  // a coefficient, or a force limit (N)
     ct.surface.soft_erp = set_.contact_erp;
     ct.surface.soft_cfm = set_.contact_cfm;
     dJointID j = dJointCreateContact(world_, contact_group_, &ct);
     dJointAttach(j, b1, b2);
-    dJointSetFeedback(j, &feedback_[contacts_.size() - 1]);
+    dJointSetFeedback(j, &feedback_[i]);
     // ODE swaps the bodies of a joint whose first body is the world: f1 is then b's force
-    reversed_[contacts_.size() - 1] = b1 == nullptr;
+    reversed_[i] = b1 == nullptr;
   }
 
   void read_forces() {
     for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i)
-      contacts_[i].f_a_W = (reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
+      contacts_[i].f_a_W = jointed_[i] ? Vec3((reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]))
+                                       : Vec3(Vec3::Zero());
+  }
+
+  // Coulomb's law at every contact of the step just solved, in ODE's friction pyramid (both
+  // tangent directions of dPlaneSpace bounded by μ·N): no friction above μ·N, and a point that
+  // slips (relative tangential speed above kSlip_m_s) has friction at μ·N. Within kTol·μ·N +
+  // kTolAbs_N; otherwise the bounds become μ times the normal forces just solved.
+  static constexpr double kTol = 0.02, kTolAbs_N = 1e-3, kSlip_m_s = 1e-4;
+  bool coulomb_holds() {
+    bool holds = true;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!jointed_[i]) continue;
+      const ContactPoint& p = points_[i];
+      const Vec3 f = contacts_[i].f_a_W;
+      const double fn = std::max(0.0, f.dot(p.n_W));
+      const double cap = desc_.mu_between(p.body_a, p.body_b) * fn;
+      dVector3 n{p.n_W.x(), p.n_W.y(), p.n_W.z()}, d1, d2;
+      dPlaneSpace(n, d1, d2);
+      const double ft = std::max(std::abs(f.x() * d1[0] + f.y() * d1[1] + f.z() * d1[2]),
+                                 std::abs(f.x() * d2[0] + f.y() * d2[1] + f.z() * d2[2]));
+      const double slack = kTol * cap + kTolAbs_N;
+      bool off = ft > cap + slack;
+      if (!off && ft < cap - slack) {
+        const Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
+        off = (v - v.dot(p.n_W) * p.n_W).norm() > kSlip_m_s;
+      }
+      if (off) holds = false;
+      bound_N_[i] = cap;
+    }
+    return holds;
+  }
+  Vec3 point_velocity(int id, const Vec3& p_W) const {
+    dBodyID b = id < 0 ? nullptr : bodies_[id];
+    if (!b) return Vec3::Zero();
+    dVector3 v;
+    dBodyGetPointVel(b, p_W.x(), p_W.y(), p_W.z(), v);
+    return Vec3(v[0], v[1], v[2]);
+  }
+
+  // The bodies' state before a step, to take it again.
+  struct SavedBody {
+    dVector3 p, v, w;
+    dQuaternion q;
+  };
+  void save_state() {
+    saved_.resize(bodies_.size());
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      dBodyID b = bodies_[i];
+      if (!b) continue;
+      SavedBody& s = saved_[i];
+      const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b), *q = dBodyGetQuaternion(b);
+      for (int a = 0; a < 3; ++a) {
+        s.p[a] = p[a];
+        s.v[a] = v[a];
+        s.w[a] = w[a];
+      }
+      for (int a = 0; a < 4; ++a) s.q[a] = q[a];
+    }
+  }
+  void restore_state() {
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      dBodyID b = bodies_[i];
+      if (!b) continue;
+      const SavedBody& s = saved_[i];
+      dBodySetPosition(b, s.p[0], s.p[1], s.p[2]);
+      dBodySetQuaternion(b, s.q);
+      dBodySetLinearVel(b, s.v[0], s.v[1], s.v[2]);
+      dBodySetAngularVel(b, s.w[0], s.w[1], s.w[2]);
+    }
+  }
+
+  // Each point's first friction bound: μ times the normal force of last step's nearest point of
+  // the same pair (within kMatch_m, in body a's frame), or ODE's pyramid for a new point.
+  static constexpr double kMatch_m = 0.0003;
+  void warm_bounds() {
+    bound_N_.assign(points_.size(), -1.0);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const ContactPoint& p = points_[i];
+      const Vec3 p_A = p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W);
+      double best = kMatch_m * kMatch_m;
+      for (const Remembered& r : last_)
+        if (r.a == p.body_a && r.b == p.body_b && (r.p_A - p_A).squaredNorm() < best) {
+          best = (r.p_A - p_A).squaredNorm();
+          bound_N_[i] = desc_.mu_between(p.body_a, p.body_b) * r.fn_N;
+        }
+    }
+  }
+  void remember_bounds() {
+    last_.clear();
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const ContactPoint& p = points_[i];
+      if (!jointed_[i]) continue;
+      const Vec3 p_A = p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W);
+      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, contacts_[i].f_a_W.dot(p.n_W))});
+    }
   }
 
   WorldDesc desc_;
@@ -301,6 +430,15 @@ class OdeWorld final : public World {
   std::vector<Contact> contacts_;
   std::vector<dJointFeedback> feedback_;  // one per contact; ODE writes into them during the step
   std::vector<bool> reversed_;
+  std::vector<bool> jointed_;    // the point became a joint (one of its bodies moves)
+  std::vector<double> bound_N_;  // per point: friction force bound, < 0 for ODE's own pyramid
+  std::vector<SavedBody> saved_;
+  struct Remembered {
+    int a, b;
+    Vec3 p_A;
+    double fn_N;
+  };
+  std::vector<Remembered> last_;  // last step's points and normal forces
   // scratch of collide(), kept so that a step allocates nothing
   std::vector<Pose> X_WB_;
   std::vector<ContactPoint> points_;

@@ -36,12 +36,12 @@ std::string num(double v) { return std::to_string(v); }
 // A peg (Ø 20 mm) between two fingers with a vertical V-groove, 3 mm off across the groove.
 // Each flank is inclined by θ to the finger's face (its normal makes θ with the closing axis),
 // so the grip presses the peg onto it like gravity onto an incline of slope θ: the two flank
-// contacts each need a friction force N·tanθ along the flank to keep the peg off-centre, so at
-// tanθ > μ it must slide to the groove's bottom. θ = 30° (tan 0.58), μ = 0.4. The groove is
+// contacts each need a friction force N·tanθ along the flank to keep the peg off-centre. So
+// at tanθ > μ it must slide to the groove's bottom, and at tanθ < μ it is wedged where it first
+// touched and stays 3 mm off. θ = 30° (tan 0.58); μ = 0.4 slides, μ = 0.8 stays. The groove is
 // 24 mm wide at the face: the peg touches the flanks (5 mm + 3 mm off the middle), never the
-// rims. (The converse, staying put at μ = 0.8, does not hold in the grasp protocol on ODE and
-// Bullet: the peg still centres; see the closing note of the contact-geometry issue.)
-TEST_P(ContactPhysics, VGrooveCentresThePegWhenTheFlankIsSteeperThanFriction) {
+// rims.
+TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
   test::TempDir dir;
   const double theta = 30 * kDeg, W = 12, D = W * std::tan(theta), y1 = (D + 1) / std::tan(theta);
   const std::string vfinger = "difference() { translate([-16,-15,-50]) cube([16,30,50]);"
@@ -50,7 +50,7 @@ TEST_P(ContactPhysics, VGrooveCentresThePegWhenTheFlankIsSteeperThanFriction) {
   FingerPair vv;
   vv.left = vv.right = scad_solid(dir, "vfinger", vfinger);
   vv.description = "v-groove 30°";
-  for (double mu : {0.4}) {
+  for (double mu : {0.4, 0.8}) {
     SCOPED_TRACE(mu);
     Scenario s = load_scenario(test::scenario("peg"));
     s.material.mu_finger_object = mu;
@@ -58,8 +58,16 @@ TEST_P(ContactPhysics, VGrooveCentresThePegWhenTheFlankIsSteeperThanFriction) {
     const GraspRecord r = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, 0.003, 0), Vec3::Zero()));
     ASSERT_TRUE(r.held()) << r.reason;
     const double y_mm = std::abs(r.X_TO_final.translation().y()) * 1e3;
-    ASSERT_GT(std::tan(theta), mu);
-    EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
+    if (std::tan(theta) > mu) {
+      EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
+    } else if (GetParam() == std::string("bullet")) {
+      // Known open defect, shown as a skip: Bullet's iterations do not converge to the wedged
+      // solution and its ERP push-out walks the peg 1.35 of its 3 mm (docs/engines.md,
+      // `linear_slop_mm`).
+      GTEST_SKIP() << "bullet: the wedged peg creeps to " << y_mm << " mm of its 3 mm (known, docs/engines.md)";
+    } else {
+      EXPECT_NEAR(y_mm, 3.0, 0.3) << "the peg is wedged: friction holds it where it first touched";
+    }
   }
 }
 

@@ -102,6 +102,68 @@ TEST(SolidField, DepthAndNormalAgreeWithFclExactDistance) {
   EXPECT_LE(worst_angle, 0.5) << "deg";
 }
 
+// A box of half extents h whose every face is an n × n grid of quads (2n² triangles per face),
+// outward-oriented: the same solid as make_box_mesh, meshed finely.
+TriMesh fine_box(const Vec3& h, int n) {
+  TriMesh m;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {-1, 1}) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const int base = static_cast<int>(m.vertices.size());
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; j <= n; ++j) {
+          Vec3 p;
+          p[axis] = sign * h[axis];
+          p[u] = h[u] * (2.0 * i / n - 1);
+          p[v] = h[v] * (2.0 * j / n - 1);
+          m.vertices.push_back(p);
+        }
+      auto at = [&](int i, int j) { return base + i * (n + 1) + j; };
+      for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j) {
+          // u × v = +axis: counter-clockwise seen from outside on the + face
+          if (sign > 0) {
+            m.triangles.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+            m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+          } else {
+            m.triangles.push_back({at(i, j), at(i + 1, j + 1), at(i + 1, j)});
+            m.triangles.push_back({at(i, j), at(i, j + 1), at(i + 1, j + 1)});
+          }
+        }
+    }
+  return m;
+}
+
+TEST(SolidField, SampleDensityDoesNotDependOnTheTriangulation) {
+  // 20 × 10 × 4 mm: 640 mm² of surface, 1 mm spacing. Meshed as 12 triangles and with each
+  // face 80 × 80 quads (12 800 triangles per face, down to 0.006 mm² each).
+  const Vec3 h(0.010, 0.005, 0.002);
+  const TriMesh coarse = make_box_mesh(h), fine = fine_box(h, 80);
+  ASSERT_NEAR(signed_volume(fine), signed_volume(coarse), 1e-12);
+  const FieldSettings set;
+  const auto a = SolidField::build(coarse, set), b = SolidField::build(fine, set);
+  auto area = [](const SolidField& f) {
+    double sum = 0;
+    for (const SurfaceSample& s : f.samples()) sum += s.area_m2;
+    return sum;
+  };
+  EXPECT_NEAR(area(*a), 640e-6, 1e-12);
+  EXPECT_NEAR(area(*b), 640e-6, 1e-12);
+  // about one sample per spacing² either way (the merge's cubes do not line up with the faces'
+  // edges, so the fine mesh gets up to a few more per face)
+  EXPECT_GE(a->samples().size(), 600u);
+  EXPECT_LE(a->samples().size(), 700u);
+  EXPECT_LE(b->samples().size(), static_cast<std::size_t>(1.5 * 640)) << "fine mesh: " << b->samples().size() << " samples";
+  // every merged sample lies on the surface and keeps its face's normal
+  for (const SurfaceSample& s : b->samples()) {
+    const Vec3 r = s.p_B.cwiseAbs().cwiseQuotient(h);
+    int axis = 0;
+    r.maxCoeff(&axis);
+    ASSERT_NEAR(r[axis], 1.0, 1e-9);
+    ASSERT_NEAR(s.n_B[axis], s.p_B[axis] > 0 ? 1.0 : -1.0, 1e-12);
+  }
+}
+
 TEST(SolidField, LowerBoundNeverExceedsTheDistance) {
   const TriMesh m = make_box_mesh(Vec3(0.01, 0.005, 0.02));
   const auto f = SolidField::build(m, FieldSettings{});

@@ -41,7 +41,7 @@ struct GraspRecord {
   Pose X_WO_final = Pose::Identity();  ///< object in the world after the hold (frame of contacts_at_hold)
   double error_mm = 0, error_deg = 0;  ///< against the expected pose (held grasps)
   double slip_m = 0;  ///< how far the object's point at the TCP moved in the TCP frame, rest → end of hold
-  std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the last step
+  std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the hold's last step in which both fingers touched (within its last 20 ms; else of its last step)
   double sim_time_s = 0, wall_ms = 0;
   long steps = 0;
   bool held() const { return outcome != Outcome::Failure; }
