@@ -324,8 +324,11 @@ class OdeWorld final : public World {
   // Coulomb's law at every contact of the step just solved, in ODE's friction pyramid (both
   // tangent directions of dPlaneSpace bounded by μ·N): no friction above μ·N, and a point that
   // slips (relative tangential speed above kSlip_m_s) has friction at μ·N. Within kTol·μ·N +
-  // kTolAbs_N; otherwise the bounds become μ times the normal forces just solved.
-  static constexpr double kTol = 0.02, kTolAbs_N = 1e-3, kSlip_m_s = 1e-4;
+  // kTolAbs_N; otherwise the bounds become μ times the normal forces just solved. (The normal
+  // forces move with the bounds, so this fixed point is approached, not reached: at 2 % an
+  // eighth of a bracket grasp's steps used all four solves, at 10 % one in sixteen, and the
+  // wedged peg's error was a bound at 40 % of μN.)
+  static constexpr double kTol = 0.1, kTolAbs_N = 1e-3, kSlip_m_s = 1e-4;
   bool coulomb_holds() {
     bool holds = true;
     for (std::size_t i = 0; i < points_.size(); ++i) {
