@@ -112,6 +112,19 @@ TEST(Cli, ValidateBracketPrintsPaperFigures) {
   EXPECT_EQ(j["gripper"]["force_n"], 50.0);
   EXPECT_EQ(j["experiments"]["sweep_grasps"], 1246);
   EXPECT_EQ(j["experiments"]["sweeps"]["z"]["grasps"], 251);
+  // the contact geometry of every solid, with its memory (docs/engines.md)
+  const auto& cg = j["contact_geometry"];
+  EXPECT_EQ(cg["voxel_mm"], 0.2);
+  ASSERT_EQ(cg["solids"].size(), 5u);
+  double sum = 0;
+  for (const auto& solid : cg["solids"]) {
+    EXPECT_GT(solid["samples"].get<int>(), 100) << solid;
+    EXPECT_GT(solid["active_voxels"].get<long>(), 1000) << solid;
+    EXPECT_GT(solid["memory_mib"].get<double>(), 0.1) << solid;
+    sum += solid["memory_mib"].get<double>();
+  }
+  EXPECT_NEAR(cg["memory_mib"].get<double>(), sum, 1e-9);
+  EXPECT_EQ(cg["solids"][0]["solid"], "object");
 }
 
 TEST(Cli, ValidateTextForHeatshield) {
