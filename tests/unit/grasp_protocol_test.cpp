@@ -35,6 +35,8 @@ class ScriptedWorld final : public World {
   void set_finger_position(double q) override { q_ = q; }
   void set_body_pose(int body, const Pose& X) override { X_[body] = X; }
   void step() override {
+    contacts_.clear();
+    if (d_.base < 0) return;  // settling on the fixture: no gripper, nothing moves
     X_[d_.base].translation() += v_ * d_.time_step_s;
     // the fingers stop where they meet the object, a quarter of their travel in
     q_ = std::min(0.25 * d_.travel_m, std::max(0.0, q_ + speed_ * d_.time_step_s));
@@ -44,7 +46,6 @@ class ScriptedWorld final : public World {
       X_BO_ = X_[d_.base].inverse() * X_[object_];
     }
     if (attached_) X_[object_] = X_[d_.base] * X_BO_;
-    contacts_.clear();
     if (closed)
       for (int f = 0; f < 2; ++f) {
         if (holding_ && !touch_(f, hold_step_, hold_steps_)) continue;
@@ -59,7 +60,7 @@ class ScriptedWorld final : public World {
   }
   BodyState body_state(int body) const override {
     BodyState s;
-    s.X_WB = (body == d_.finger_left || body == d_.finger_right) ? X_[d_.base] : X_[body];
+    s.X_WB = d_.base >= 0 && (body == d_.finger_left || body == d_.finger_right) ? X_[d_.base] : X_[body];
     return s;
   }
   double finger_position(int) const override { return q_; }
