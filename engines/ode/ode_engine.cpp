@@ -399,7 +399,7 @@ class OdeWorld final : public World {
     bound_N_.assign(points_.size(), -1.0);
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const ContactPoint& p = points_[i];
-      const Vec3 p_A = p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W);
+      const Vec3 p_A = point_in_a(p);
       double best = kMatch_m * kMatch_m;
       for (const Remembered& r : last_)
         if (r.a == p.body_a && r.b == p.body_b && (r.p_A - p_A).squaredNorm() < best) {
@@ -408,12 +408,15 @@ class OdeWorld final : public World {
         }
     }
   }
+  // A point of this step's manifold in the frame of its body a (the world for the ground plane),
+  // at the poses the manifold was found for: where last step's points are matched.
+  Vec3 point_in_a(const ContactPoint& p) const { return p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W); }
   void remember_bounds() {
     last_.clear();
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const ContactPoint& p = points_[i];
       if (!jointed_[i]) continue;
-      const Vec3 p_A = p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W);
+      const Vec3 p_A = point_in_a(p);
       last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, contacts_[i].f_a_W.dot(p.n_W))});
     }
   }
