@@ -50,9 +50,32 @@ class FieldContactModel;
 class FieldContactQuery final : public ContactQuery {
  public:
   explicit FieldContactQuery(const FieldContactModel& m);
-  void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) override;
+  void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) override {
+    find_tracked(X_WB, manifold, 0.0, out);
+  }
+  void find_tracked(const std::vector<Pose>& X_WB, bool manifold, double tolerance_m, std::vector<ContactPoint>& out) override;
 
  private:
+  // One contact point as found, in the frames of its two bodies, for find_tracked.
+  struct Tracked {
+    Vec3 s_A, s_B;     // the point, fixed to a and to b
+    Vec3 n_F;          // the normal, fixed to the body whose field it came from (F)
+    bool normal_on_b;  // F = b (a's sample in b's field, or the ground), else F = a
+    double depth_m, area_m2;
+  };
+  // The points of one unit (a body against the ground plane, or a pair) when it was last found.
+  struct UnitCache {
+    bool valid = false;
+    bool manifold = false;
+    Pose X_ab = Pose::Identity();  // b's pose in a's frame then (the ground: a's in W)
+    std::vector<Tracked> points;
+  };
+  // Whether unit u's bodies a, b (b < 0: the ground) are within tolerance of their relative
+  // pose at its last find; if so its tracked points are appended to out.
+  bool reuse(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, double tolerance_m,
+             std::vector<ContactPoint>& out);
+  void remember(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, const std::vector<ContactPoint>& out,
+                std::size_t first);
   // The samples of one body that were within kMarginVoxels of the other's field when `near`
   // was listed, with the relative pose then: while the bodies have moved less than that
   // margin / kLipschitz relative to each other, no other sample can have reached the field.
@@ -72,6 +95,8 @@ class FieldContactQuery final : public ContactQuery {
   std::vector<double> dist_;
   std::vector<std::size_t> picked_;
   std::vector<NearList> near_;  // two per pair: a's samples in b's field, b's in a's
+  std::vector<int> emitted_side_;  // per point of out: its candidate's side (see Candidate)
+  std::vector<UnitCache> units_;   // one per body (its ground unit), then one per pair
 };
 
 class FieldContactModel final : public ContactModel {
@@ -101,23 +126,34 @@ FieldContactQuery::FieldContactQuery(const FieldContactModel& m) : model_(m) {
   for (std::size_t i = 0; i < m.bodies.size(); ++i)
     if (m.bodies[i].field) probes_[i].emplace(*m.bodies[i].field);
   near_.resize(2 * m.pairs.size());
+  units_.resize(m.bodies.size() + m.pairs.size());
 }
 
-void FieldContactQuery::find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) {
+void FieldContactQuery::find_tracked(const std::vector<Pose>& X_WB, bool manifold, double tolerance_m, std::vector<ContactPoint>& out) {
   out.clear();
+  emitted_side_.clear();
+  const bool track = tolerance_m > 0;
   if (model_.ground_plane)
     for (int j = 0; j < static_cast<int>(model_.bodies.size()); ++j) {
       if (!model_.bodies[j].field || !model_.bodies[j].moving) continue;
+      UnitCache& u = units_[j];
+      if (track && reuse(u, j, -1, X_WB, manifold, tolerance_m, out)) continue;
+      const std::size_t first = out.size();
       cand_.clear();
       collect_ground(j, X_WB[j]);
       emit(j, -1, X_WB, manifold, out);
+      if (track) remember(u, j, -1, X_WB, manifold, out, first);
     }
   for (std::size_t p = 0; p < model_.pairs.size(); ++p) {
     const auto [a, b] = model_.pairs[p];
+    UnitCache& u = units_[model_.bodies.size() + p];
+    if (track && reuse(u, a, b, X_WB, manifold, tolerance_m, out)) continue;
+    const std::size_t first = out.size();
     cand_.clear();
     collect(a, b, 0, X_WB, near_[2 * p]);
     collect(b, a, 1, X_WB, near_[2 * p + 1]);
     emit(a, b, X_WB, manifold, out);
+    if (track) remember(u, a, b, X_WB, manifold, out, first);
   }
 }
 
@@ -127,6 +163,56 @@ void FieldContactQuery::find(const std::vector<Pose>& X_WB, bool manifold, std::
 double motion_bound(const Pose& X0, const Pose& X, double r) {
   const double tr = (X0.linear().transpose() * X.linear()).trace();
   return (X.translation() - X0.translation()).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * r;
+}
+
+bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, double tolerance_m,
+                              std::vector<ContactPoint>& out) {
+  if (!u.valid || u.manifold != manifold) return false;
+  const Pose X_WA = X_WB[a];
+  const Pose X_WBb = b < 0 ? Pose::Identity() : X_WB[b];
+  // every point of either surface: b's samples seen from a, and a's from b
+  const Pose X_ab = X_WA.inverse() * X_WBb;
+  const double r_a = model_.bodies[a].field->sample_radius_m();
+  if (b < 0) {
+    if (motion_bound(u.X_ab, X_WA, r_a) >= tolerance_m) return false;
+  } else {
+    const double r_b = model_.bodies[b].field->sample_radius_m();
+    if (motion_bound(u.X_ab, X_ab, r_b) >= tolerance_m || motion_bound(u.X_ab.inverse(), X_ab.inverse(), r_a) >= tolerance_m)
+      return false;
+  }
+  for (const Tracked& t : u.points) {
+    const Vec3 p_A = X_WA * t.s_A, p_B = X_WBb * t.s_B;
+    const Vec3 n_W = (t.normal_on_b ? X_WBb.linear() : X_WA.linear()) * t.n_F;
+    // a moving into b along −n deepens the contact by as much
+    const double depth = t.depth_m - n_W.dot(p_A - p_B);
+    if (depth <= 0) continue;
+    ContactPoint cp;
+    cp.body_a = a;
+    cp.body_b = b;
+    cp.p_W = 0.5 * (p_A + p_B);
+    cp.n_W = n_W;
+    cp.depth_m = depth;
+    cp.area_m2 = t.area_m2;
+    out.push_back(cp);
+    emitted_side_.push_back(t.normal_on_b ? 0 : 1);
+  }
+  return true;
+}
+
+void FieldContactQuery::remember(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold,
+                                 const std::vector<ContactPoint>& out, std::size_t first) {
+  const Pose X_WA = X_WB[a];
+  const Pose X_WBb = b < 0 ? Pose::Identity() : X_WB[b];
+  u.valid = true;
+  u.manifold = manifold;
+  u.X_ab = b < 0 ? X_WA : Pose(X_WA.inverse() * X_WBb);
+  u.points.clear();
+  for (std::size_t i = first; i < out.size(); ++i) {
+    const ContactPoint& cp = out[i];
+    const bool on_b = emitted_side_[i] != 1;  // side 1: b's sample in a's field
+    const Mat3& R_WF = on_b ? X_WBb.linear() : X_WA.linear();
+    u.points.push_back({X_WA.inverse() * cp.p_W, X_WBb.inverse() * cp.p_W, R_WF.transpose() * cp.n_W, on_b, cp.depth_m, cp.area_m2});
+  }
 }
 
 // The samples of body s inside the field of body f. Which samples can be inside is known from
@@ -256,6 +342,7 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
     const double towards_other = c.side == 1 ? -1.0 : 1.0;
     cp.p_W = c.sample_W + towards_other * 0.5 * c.depth * cp.n_W;
     out.push_back(cp);
+    emitted_side_.push_back(c.side);
   }
 }
 

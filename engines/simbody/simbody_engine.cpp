@@ -8,7 +8,14 @@
 //                  transition velocity v_s it is viscous, so a held object creeps at about
 //                  v_s·(tangential load)/(μ·normal load) instead of sticking (the physics tests
 //                  state that creep for engines without the "stiction" capability).
-// Simbody's own contact subsystem is not used.
+// Simbody's own contact subsystem is not used. The integrator evaluates forces some 100–200
+// times per millisecond of a stiff grasp, and finding the points afresh at each was what a grasp
+// cost (70 % of 125 s for the cube); so a pair's samples are carried with its bodies until they
+// have moved contact_tracking_mm relative to each other (ContactQuery::find_tracked), then found
+// again: a contact a sample makes in between starts at most that deep. Every sample, not a
+// reduced manifold: an elastic foundation is a sum over the touching area, and a manifold's few
+// points, re-picked as the part moves, made the force jump (twice the integrator's rejected
+// steps) and turned a peg at rest in its imprint at 0.09 rad/s.
 //
 // Mapping of the scenario's contact material (docs/engines.md):
 //   μ (per pair of roles) → the pair's μ itself;
@@ -20,9 +27,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
+#include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -45,12 +54,14 @@ struct Settings {
   double coupling_stiffness = 1e3;
   double coupling_damping = 20;
   double stop_stiffness = 1e5;  // N/m: the joint-travel stops
+  double contact_tracking = 1e-6;  // m: see ContactQuery::find_tracked
 
   static std::map<std::string, std::string> defaults() {
     return {{"elastic_modulus_mpa", "10"},     {"layer_thickness_mm", "1"},      {"impact_speed_m_s", "0.1"},
             {"transition_velocity_mm_s", "10"}, {"accuracy", "1e-2"}, {"integrator", "semi-explicit-euler2"},
             {"motor_band_mm_s", "50"},        {"coupling_gain", "50"},
-            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"stop_stiffness_n_m", "1e5"}};
+            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"stop_stiffness_n_m", "1e5"},
+            {"contact_tracking_mm", "0.001"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -70,6 +81,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "stop_stiffness_n_m") stop_stiffness = num(1, 1e9);
+      else if (k == "contact_tracking_mm") contact_tracking = num(0, 1) * 1e-3;
       else throw ff::unknown_setting("simbody", k, defaults());
     }
   }
@@ -329,16 +341,24 @@ class SimbodyWorld final : public ff::World {
   // for ContactForces
   void apply_contacts(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces) const {
     body_motion(s);
-    query_->find(X_WB_, true, points_);
+    query_->find_tracked(X_WB_, false, set_.contact_tracking, points_);
+    // summed per body as a force and a moment about its origin (thousands of points, one
+    // spatial force per body handed to Simbody)
+    F_W_.assign(desc_.bodies.size(), ff::Vec3::Zero());
+    M_W_.assign(desc_.bodies.size(), ff::Vec3::Zero());
     for (const ff::ContactPoint& p : points_) {
       const ff::Vec3 f = sample_force(p);
       for (int side = 0; side < 2; ++side) {
         const int id = side == 0 ? p.body_a : p.body_b;
-        if (id < 0 || mobods_[id] == SimTK::GroundIndex) continue;
-        const ff::Vec3 station = X_WB_[id].inverse() * p.p_W;
-        mobod(id).applyForceToBodyPoint(s, to_simtk(station), to_simtk(ff::Vec3(side == 0 ? f : ff::Vec3(-f))), body_forces);
+        if (id < 0) continue;
+        const ff::Vec3 f_on = side == 0 ? f : ff::Vec3(-f);
+        F_W_[id] += f_on;
+        M_W_[id] += (p.p_W - X_WB_[id].translation()).cross(f_on);
       }
     }
+    for (std::size_t id = 0; id < desc_.bodies.size(); ++id)
+      if (mobods_[id] != SimTK::GroundIndex)
+        mobod(static_cast<int>(id)).applyBodyForce(s, SimTK::SpatialVec(to_simtk(M_W_[id]), to_simtk(F_W_[id])), body_forces);
   }
 
  private:
@@ -348,16 +368,55 @@ class SimbodyWorld final : public ff::World {
     contacts_.clear();
     if (!query_) return;
     body_motion(s);
-    query_->find(X_WB_, true, points_);
-    for (const ff::ContactPoint& p : points_) {
+    query_->find_tracked(X_WB_, false, set_.contact_tracking, points_);
+    // The query lists each pair's samples together; report each pair as at most kReportPoints
+    // points (the constraint engines' manifold size), so records and the wrench-space index see
+    // comparable contact sets: the deepest sample, then the farthest from those kept, each
+    // carrying the summed force of the samples nearest to it, at their force-weighted centre,
+    // with their force-weighted normal and their largest depth.
+    for (std::size_t first = 0; first < points_.size();) {
+      std::size_t end = first;
+      while (end < points_.size() && points_[end].body_a == points_[first].body_a && points_[end].body_b == points_[first].body_b) ++end;
+      report_pair(first, end);
+      first = end;
+    }
+  }
+  void report_pair(std::size_t first, std::size_t end) {
+    const std::size_t n = end - first;
+    auto at = [&](std::size_t i) -> const ff::ContactPoint& { return points_[first + i]; };
+    ff::pick_spread_points(
+        n, kReportPoints, [&](std::size_t i) { return at(i).depth_m; },
+        [&](std::size_t i, std::size_t j) { return (at(i).p_W - at(j).p_W).squaredNorm(); }, pick_dist_, picked_);
+    const std::size_t base = contacts_.size();
+    std::vector<double>& weight = pick_dist_;  // reused: the summed normal force per reported point
+    weight.assign(picked_.size(), 0.0);
+    for (std::size_t k = 0; k < picked_.size(); ++k) {
       ff::Contact c;
-      c.body_a = p.body_a;
-      c.body_b = p.body_b;
-      c.p_W = p.p_W;
-      c.n_W = p.n_W;
-      c.depth_m = p.depth_m;
-      c.f_a_W = sample_force(p);
+      c.body_a = at(0).body_a;
+      c.body_b = at(0).body_b;
+      c.p_W = c.n_W = c.f_a_W = ff::Vec3::Zero();
       contacts_.push_back(c);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      std::size_t nearest = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < picked_.size(); ++k) {
+        const double d = (at(i).p_W - at(picked_[k]).p_W).squaredNorm();
+        if (d < best) best = d, nearest = k;
+      }
+      const ff::Vec3 f = sample_force(at(i));
+      const double fn = std::max(f.dot(at(i).n_W), 1e-12);
+      ff::Contact& c = contacts_[base + nearest];
+      c.f_a_W += f;
+      c.n_W += fn * at(i).n_W;
+      c.p_W += fn * at(i).p_W;
+      c.depth_m = std::max(c.depth_m, at(i).depth_m);
+      weight[nearest] += fn;
+    }
+    for (std::size_t k = 0; k < picked_.size(); ++k) {
+      ff::Contact& c = contacts_[base + k];
+      c.p_W /= weight[k];
+      c.n_W.normalize();
     }
   }
 
@@ -381,6 +440,10 @@ class SimbodyWorld final : public ff::World {
   mutable std::vector<Pose> X_WB_;
   mutable std::vector<SimTK::SpatialVec> V_WB_;
   mutable std::vector<ff::ContactPoint> points_;
+  std::vector<double> pick_dist_;     // report_pair's scratch
+  std::vector<std::size_t> picked_;
+  static constexpr std::size_t kReportPoints = 8;
+  mutable std::vector<ff::Vec3> F_W_, M_W_;  // per body: the contacts' force, and moment about its origin
 
 };
 

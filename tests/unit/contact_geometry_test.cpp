@@ -290,3 +290,72 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
   EXPECT_EQ(compared, 400);
   EXPECT_GE(touching, 390);  // the comparison is of real contacts, not of empty lists
 }
+
+// find_tracked (contact_api.hpp): a pair's points carried with its bodies while they have moved
+// less than the tolerance relative to each other, and found afresh beyond it. A 10 mm cube
+// pressed 0.1 mm into a slab (and into the ground plane): moved 4 µm further in and 3 µm
+// sideways, each point is 4 µm deeper and has moved half the way (it is the midpoint of the
+// two surfaces), as a fresh find sees it; lifted clear within the tolerance, its points are
+// dropped; moved beyond the tolerance, it gets exactly a fresh query's points.
+TEST(FieldContacts, TrackedContactsFollowTheBodiesUntilTheyHaveMovedTheTolerance) {
+  const auto cube = cached_solid_field(make_box_mesh(Vec3(0.005, 0.005, 0.005), Pose::Identity()), FieldSettings{});
+  for (bool ground : {false, true}) {
+    SCOPED_TRACE(ground ? "ground plane" : "slab");
+    WorldDesc d;
+    BodyDesc slab;
+    slab.role = BodyRole::Fixture;
+    slab.dynamic = false;
+    d.bodies.push_back(slab);
+    BodyDesc o;
+    o.role = BodyRole::Object;
+    d.bodies.push_back(o);
+    const auto slab_field =
+        ground ? nullptr : cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{});
+    const auto model = contact_model_for(d, {slab_field, cube}, ground);
+    auto q = model->make_query();
+    const double tol = 1e-5;
+    const Pose X0 = make_pose(Vec3(0.001, 0.002, 0.005 - 1e-4), Vec3(0, 0, 0.3));
+    std::vector<ContactPoint> at0, moved, fresh;
+    q->find_tracked({Pose::Identity(), X0}, true, tol, at0);
+    ASSERT_GE(at0.size(), 4u);
+    double deepest0 = 0;
+    for (const auto& p : at0) deepest0 = std::max(deepest0, p.depth_m);
+    EXPECT_NEAR(deepest0 * 1e3, 0.1, 0.005);
+
+    const Vec3 shift(3e-6, 0, -4e-6);
+    const Pose X1 = make_pose(X0.translation() + shift, Vec3(0, 0, 0.3));
+    q->find_tracked({Pose::Identity(), X1}, true, tol, moved);
+    ASSERT_EQ(moved.size(), at0.size());
+    for (std::size_t i = 0; i < at0.size(); ++i) {
+      EXPECT_NEAR(moved[i].depth_m, at0[i].depth_m + 4e-6, 1e-12) << i;
+      EXPECT_LE((moved[i].p_W - (at0[i].p_W + 0.5 * shift)).norm(), 1e-12) << i;
+      EXPECT_LE((moved[i].n_W - at0[i].n_W).norm(), 1e-12) << i;
+    }
+    model->make_query()->find({Pose::Identity(), X1}, true, fresh);
+    ASSERT_FALSE(fresh.empty());
+    double deepest_tracked = 0, deepest_fresh = 0;
+    for (const auto& p : moved) deepest_tracked = std::max(deepest_tracked, p.depth_m);
+    for (const auto& p : fresh) deepest_fresh = std::max(deepest_fresh, p.depth_m);
+    EXPECT_NEAR(deepest_tracked * 1e3, deepest_fresh * 1e3, 0.001);
+
+    // lifted 0.15 mm within a tolerance of 0.2 mm: every point drawn apart
+    auto q2 = model->make_query();
+    std::vector<ContactPoint> lifted;
+    q2->find_tracked({Pose::Identity(), X0}, true, 2e-4, lifted);
+    ASSERT_FALSE(lifted.empty());
+    q2->find_tracked({Pose::Identity(), make_pose(X0.translation() + Vec3(0, 0, 1.5e-4), Vec3(0, 0, 0.3))}, true, 2e-4, lifted);
+    EXPECT_TRUE(lifted.empty());
+
+    // beyond the tolerance (20 µm sideways and a turn): a fresh find
+    const Pose X2 = make_pose(X0.translation() + Vec3(2e-5, 0, 0), Vec3(0, 0, 0.31));
+    std::vector<ContactPoint> refreshed;
+    q->find_tracked({Pose::Identity(), X2}, true, tol, refreshed);
+    model->make_query()->find({Pose::Identity(), X2}, true, fresh);
+    ASSERT_EQ(refreshed.size(), fresh.size());
+    for (std::size_t i = 0; i < fresh.size(); ++i) {
+      EXPECT_EQ(refreshed[i].p_W, fresh[i].p_W) << i;
+      EXPECT_EQ(refreshed[i].n_W, fresh[i].n_W) << i;
+      EXPECT_EQ(refreshed[i].depth_m, fresh[i].depth_m) << i;
+    }
+  }
+}

@@ -2,7 +2,7 @@
 // contact geometry: every solid carries a signed distance field and surface samples
 // (solid_field.hpp), and per step a ContactQuery turns the bodies' poses into contact points.
 // An engine asks for them (ODE and Bullet once per step, Simbody at every force evaluation of
-// its integrator) and only integrates dynamics, so a slope, a thin wall or an imprint rim
+// its integrator, tracked between refreshes) and only integrates dynamics, so a slope, a thin wall or an imprint rim
 // means the same thing on every engine.
 //
 // Units SI. Frames: W world.
@@ -33,6 +33,14 @@ class ContactQuery {
   /// pair's points reduced to a few that keep the deepest point and the extent of its patch
   /// (for constraint solvers); otherwise every surface sample in contact, with its area.
   virtual void find(const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out) = 0;
+  /// As find(), for an engine that asks many times within a step (Simbody's integrator
+  /// evaluates its forces at every trial state): a pair whose two bodies have moved less than
+  /// `tolerance_m` relative to each other since the pair was last found keeps those points,
+  /// carried with the bodies — each point fixed to both bodies, its normal to the body whose
+  /// field it was found in, its depth changed by the bodies' approach along the normal (exact
+  /// for flat contacts; a point drawn apart is dropped). A sample that was outside cannot have
+  /// come deeper than about tolerance_m in the meantime. tolerance_m = 0 is find().
+  virtual void find_tracked(const std::vector<Pose>& X_WB, bool manifold, double tolerance_m, std::vector<ContactPoint>& out) = 0;
 };
 
 /// The contact geometry of one world's bodies, compiled once, shared by the worlds built

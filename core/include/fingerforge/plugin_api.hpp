@@ -12,7 +12,8 @@
 #include <cstdint>
 
 // 2: FingerPair carries the pose a pair was made to hold the object in (closed_travel_m).
-#define FINGERFORGE_PLUGIN_API_VERSION 2u
+// 3: ContactQuery::find_tracked (contacts carried with the bodies between refreshes).
+#define FINGERFORGE_PLUGIN_API_VERSION 3u
 #define FINGERFORGE_PLUGIN_ENTRY_NAME "fingerforge_plugin"
 
 extern "C" {
