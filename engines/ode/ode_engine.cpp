@@ -32,12 +32,13 @@ struct Settings {
   double coupling_stiffness = 1e3;  // N/m: the rack, as a spring between the two joint positions
   double coupling_damping = 20;     // N·s/m
   double surface_layer_m = 0.00005;
+  double contact_tracking_m = 0;  // ContactQuery::find_tracked's tolerance (0: found every step)
 
   static std::map<std::string, std::string> defaults() {
     return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
             {"contact_cfm", "1e-6"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
-            {"surface_layer_mm", "0.05"}};
+            {"surface_layer_mm", "0.05"}, {"contact_tracking_mm", "0"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -50,6 +51,7 @@ struct Settings {
       else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "surface_layer_mm") surface_layer_m = num(0, 10) * 1e-3;
+      else if (k == "contact_tracking_mm") contact_tracking_m = num(0, 1) * 1e-3;
       else throw unknown_setting("ode", k, defaults());
     }
   }
@@ -269,7 +271,7 @@ class OdeWorld final : public World {
     points_.clear();
     if (!query_) return;
     for (std::size_t i = 0; i < bodies_.size(); ++i) X_WB_[i] = body_state(static_cast<int>(i)).X_WB;
-    query_->find(X_WB_, true, points_);
+    query_->find_tracked(X_WB_, true, set_.contact_tracking_m, points_);
     // joint feedback must keep its address through the step: sized before any joint is made
     feedback_.assign(points_.size(), dJointFeedback{});
     reversed_.assign(points_.size(), false);

@@ -121,10 +121,11 @@ TriMesh sphere(double r, int triangles) {
   return m;
 }
 
-GraspSimulator make_sim(const Engine& engine, const Scenario& s, const TriMesh& object, bool ifm) {
+GraspSimulator make_sim(const Engine& engine, const Scenario& s, const TriMesh& object, bool ifm,
+                        const std::map<std::string, std::string>& settings = {}) {
   FingerPair fingers = base_fingers(s);
   if (ifm) fingers = generate_fingers(load_finger_method(Registry::global(), s, "ifm"), s, object, {}).pair;
-  return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, fingers, &object)), {});
+  return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, fingers, &object)), settings);
 }
 
 int bench_perturbed(int n) {
@@ -262,6 +263,7 @@ int bench_overhead(int repeats) {
 // Side by side in one process, alternating so that a load change hits both: n grasps of the
 // protocol on bare ODE (bare_ode.cpp) and n perturbed bracket grasps with IFM fingers on the
 // ode plugin, one thread. Target (issue 16): framework / bare ≤ 1.5.
+constexpr const char* kTracking = "0.001";
 int bench_bare(int n) {
   Scenario s = load_scenario(scenario_file("bracket"));
   const TriMesh object = load_solid(s.object.mesh, "object");
@@ -269,9 +271,13 @@ int bench_bare(int n) {
   const auto engine = Registry::global().create<Engine>(PluginKind::Engine, "ode");
   const GraspSimulator sim = make_sim(*engine, s, object, true);
   sim.nominal_record();
+  // the same with ODE's contacts carried between refreshes (contact_tracking_mm, docs/engines.md)
+  const GraspSimulator tracked = make_sim(*engine, s, object, true, {{"contact_tracking_mm", kTracking}});
+  tracked.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
-  std::vector<double> bare, framework;
-  long bare_steps = 0, framework_steps = 0;
+  std::vector<double> bare, framework, framework_tracked;
+  long bare_steps = 0, framework_steps = 0, tracked_steps = 0;
+  int same_outcome = 0;
   double lifted = 0;
   for (int i = 0; i < n; ++i) {
     const bench::BareGrasp b = bench::bare_ode_box_pinch();
@@ -281,13 +287,21 @@ int bench_bare(int n) {
     const GraspRecord r = sim.run(grasps[i].X_OT);
     framework.push_back(r.wall_ms);
     framework_steps += r.steps;
+    const GraspRecord t = tracked.run(grasps[i].X_OT);
+    framework_tracked.push_back(t.wall_ms);
+    tracked_steps += t.steps;
+    same_outcome += t.outcome == r.outcome;
   }
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
               bare_steps, lifted * 1e3);
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
               p90(framework), framework_steps / n);
-  std::printf("ratio (median / median): %.2f   target <= 1.5\n", median(framework) / median(bare));
+  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as untracked: %d of %d)\n",
+              (std::string("  tracked ") + kTracking + " mm").c_str(), n, median(framework_tracked), p90(framework_tracked),
+              tracked_steps / n, same_outcome, n);
+  std::printf("ratio (median / median): %.2f   target <= 1.5   (tracked: %.2f)\n", median(framework) / median(bare),
+              median(framework_tracked) / median(bare));
   return 0;
 }
 
