@@ -32,13 +32,13 @@ struct Settings {
   double coupling_stiffness = 1e3;  // N/m: the rack, as a spring between the two joint positions
   double coupling_damping = 20;     // N·s/m
   double surface_layer_m = 0.00005;
-  double contact_tracking_m = 0;  // ContactQuery::find_tracked's tolerance (0: found every step)
+  double contact_tracking_m = 1e-6;  // ContactQuery::find_tracked's tolerance (0: found every step)
 
   static std::map<std::string, std::string> defaults() {
     return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
             {"contact_cfm", "1e-6"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
-            {"surface_layer_mm", "0.05"}, {"contact_tracking_mm", "0"}};
+            {"surface_layer_mm", "0.05"}, {"contact_tracking_mm", "0.001"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {

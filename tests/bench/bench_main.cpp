@@ -263,7 +263,6 @@ int bench_overhead(int repeats) {
 // Side by side in one process, alternating so that a load change hits both: n grasps of the
 // protocol on bare ODE (bare_ode.cpp) and n perturbed bracket grasps with IFM fingers on the
 // ode plugin, one thread. Target (issue 16): framework / bare ≤ 1.5.
-constexpr const char* kTracking = "0.001";
 int bench_bare(int n) {
   Scenario s = load_scenario(scenario_file("bracket"));
   const TriMesh object = load_solid(s.object.mesh, "object");
@@ -271,8 +270,9 @@ int bench_bare(int n) {
   const auto engine = Registry::global().create<Engine>(PluginKind::Engine, "ode");
   const GraspSimulator sim = make_sim(*engine, s, object, true);
   sim.nominal_record();
-  // the same with ODE's contacts carried between refreshes (contact_tracking_mm, docs/engines.md)
-  const GraspSimulator tracked = make_sim(*engine, s, object, true, {{"contact_tracking_mm", kTracking}});
+  // the same with ODE's contacts found afresh at every step instead of carried with the bodies
+  // between refreshes (contact_tracking_mm, docs/engines.md): the cost of that approximation
+  const GraspSimulator tracked = make_sim(*engine, s, object, true, {{"contact_tracking_mm", "0"}});
   tracked.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
   std::vector<double> bare, framework, framework_tracked;
@@ -297,10 +297,10 @@ int bench_bare(int n) {
               bare_steps, lifted * 1e3);
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
               p90(framework), framework_steps / n);
-  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as untracked: %d of %d)\n",
-              (std::string("  tracked ") + kTracking + " mm").c_str(), n, median(framework_tracked), p90(framework_tracked),
-              tracked_steps / n, same_outcome, n);
-  std::printf("ratio (median / median): %.2f   target <= 1.5   (tracked: %.2f)\n", median(framework) / median(bare),
+  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
+              "  contacts found every step", n, median(framework_tracked), p90(framework_tracked), tracked_steps / n,
+              same_outcome, n);
+  std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f)\n", median(framework) / median(bare),
               median(framework_tracked) / median(bare));
   return 0;
 }
