@@ -62,6 +62,7 @@ class FieldContactQuery final : public ContactQuery {
     Vec3 n_F;          // the normal, fixed to the body whose field it came from (F)
     bool normal_on_b;  // F = b (a's sample in b's field, or the ground), else F = a
     double depth_m, area_m2;
+    long long feature;
   };
   // The points of one unit (a body against the ground plane, or a pair) when it was last found.
   struct UnitCache {
@@ -193,6 +194,7 @@ bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose
     cp.n_W = n_W;
     cp.depth_m = depth;
     cp.area_m2 = t.area_m2;
+    cp.feature = t.feature;
     out.push_back(cp);
     emitted_side_.push_back(t.normal_on_b ? 0 : 1);
   }
@@ -211,7 +213,8 @@ void FieldContactQuery::remember(UnitCache& u, int a, int b, const std::vector<P
     const ContactPoint& cp = out[i];
     const bool on_b = emitted_side_[i] != 1;  // side 1: b's sample in a's field
     const Mat3& R_WF = on_b ? X_WBb.linear() : X_WA.linear();
-    u.points.push_back({X_WA.inverse() * cp.p_W, X_WBb.inverse() * cp.p_W, R_WF.transpose() * cp.n_W, on_b, cp.depth_m, cp.area_m2});
+    u.points.push_back({X_WA.inverse() * cp.p_W, X_WBb.inverse() * cp.p_W, R_WF.transpose() * cp.n_W, on_b, cp.depth_m, cp.area_m2,
+                        cp.feature});
   }
 }
 
@@ -341,6 +344,7 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
     // the sample lies on its own surface; the other surface is `depth` away along the normal
     const double towards_other = c.side == 1 ? -1.0 : 1.0;
     cp.p_W = c.sample_W + towards_other * 0.5 * c.depth * cp.n_W;
+    cp.feature = (static_cast<long long>(c.side) << 32) | c.sample;
     out.push_back(cp);
     emitted_side_.push_back(c.side);
   }

@@ -2,12 +2,17 @@
 // mobilized bodies integrated by an error-controlled integrator. Contact is compliant, on core's
 // contact points (contact_api.hpp): at every force evaluation of the integrator the world asks
 // its ContactQuery for every surface sample inside another body's field and applies, at each,
-//   normal force   f_n = (E/h)·A·δ·(1 + 3/2·c·δ̇), ≥ 0    elastic foundation of a layer of
-//                  modulus E and thickness h under the sample's area A, Hunt–Crossley damping c;
-//   friction       f_t = −μ·f_n·min(1, |v_t|/v_s)·v_t/|v_t|   regularized Coulomb: below the
-//                  transition velocity v_s it is viscous, so a held object creeps at about
-//                  v_s·(tangential load)/(μ·normal load) instead of sticking (the physics tests
-//                  state that creep for engines without the "stiction" capability).
+//   normal force   f_n = (E/h)·A·(δ·(1 + 3/2·c·δ̇) + τ·δ̇), ≥ 0    elastic foundation of a layer
+//                  of modulus E and thickness h under the sample's area A, Hunt–Crossley damping
+//                  c, and the layer's own damping time constant τ (layer_time_constant_ms);
+//   friction       f_t = −k_t·(u + τ·v_t) − (μ·f_n/v_s)·v_t, its length capped at μ·f_n: Coulomb with
+//                  a stick spring. u is the tangential stretch between the two material points
+//                  that were together when the sample stuck (its anchor, kept per sample from
+//                  step to step, slid back at each step's end to where the spring pulls μ·f_n
+//                  when it pulled harder); k_t = stick_stiffness_ratio·(E/h)·A. Without the
+//                  spring (ratio 0) the law is viscous below v_s and a held part creeps at
+//                  about v_s·(tangential load)/(μ·normal load): a wedged peg slid out of its
+//                  V-groove and a pinched 50 g wall slipped 3 mm, where Coulomb holds both.
 // Simbody's own contact subsystem is not used. The integrator evaluates forces some 100–200
 // times per millisecond of a stiff grasp, and finding the points afresh at each was what a grasp
 // cost (70 % of 125 s for the cube); so a pair's samples are carried with its bodies until they
@@ -30,6 +35,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "fingerforge/contact_reduction.hpp"
 #include "fingerforge/engine_api.hpp"
@@ -55,13 +61,16 @@ struct Settings {
   double coupling_damping = 20;
   double stop_stiffness = 1e5;  // N/m: the joint-travel stops
   double contact_tracking = 1e-6;  // m: see ContactQuery::find_tracked
+  double stick_stiffness_ratio = 1.0;  // tangential stick spring / normal stiffness (0: viscous friction only)
+  double layer_time_constant = 1e-4;   // s: the layer's damping c = k·τ, normal and stick spring
 
   static std::map<std::string, std::string> defaults() {
     return {{"elastic_modulus_mpa", "10"},     {"layer_thickness_mm", "1"},      {"impact_speed_m_s", "0.1"},
             {"transition_velocity_mm_s", "10"}, {"accuracy", "1e-2"}, {"integrator", "semi-explicit-euler2"},
             {"motor_band_mm_s", "50"},        {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"stop_stiffness_n_m", "1e5"},
-            {"contact_tracking_mm", "0.001"}};
+            {"contact_tracking_mm", "0.001"}, {"stick_stiffness_ratio", "1"},
+            {"layer_time_constant_ms", "0.1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -82,6 +91,8 @@ struct Settings {
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "stop_stiffness_n_m") stop_stiffness = num(1, 1e9);
       else if (k == "contact_tracking_mm") contact_tracking = num(0, 1) * 1e-3;
+      else if (k == "stick_stiffness_ratio") stick_stiffness_ratio = num(0, 100);
+      else if (k == "layer_time_constant_ms") layer_time_constant = num(0, 100) * 1e-3;
       else throw ff::unknown_setting("simbody", k, defaults());
     }
   }
@@ -127,6 +138,14 @@ class ContactForces : public SimTK::Force::Custom::Implementation {
 
  private:
   const SimbodyWorld* world_;
+};
+
+// Where a contact sample stuck: the material points of a and b that were together then, in
+// their own frames (b's in W for the ground), keyed by the pair and the sample.
+struct Anchor {
+  unsigned long long key;
+  ff::Vec3 s_A, s_B;
+  int idle_steps;  // steps since its sample was last in contact
 };
 
 class SimbodyWorld final : public ff::World {
@@ -194,11 +213,13 @@ class SimbodyWorld final : public ff::World {
     integ_->reinitialize(SimTK::Stage::Dynamics, false);
   }
   void set_finger_position(double q) override {
+    forget_anchors();
     state_ = integ_->getState();
     for (int side = 0; side < 2; ++side) slider(side).setOneQ(state_, SimTK::MobilizerQIndex(0), q);
     restart();
   }
   void set_body_pose(int id, const Pose& X_WB) override {
+    forget_anchors();
     if (mobods_[id] == SimTK::GroundIndex) return;
     state_ = integ_->getState();
     mobod(id).setQToFitTransform(state_, to_simtk(X_WB));
@@ -322,19 +343,80 @@ class SimbodyWorld final : public ff::World {
     const ff::Vec3 w = from_simtk(V_WB_[id][0]), v = from_simtk(V_WB_[id][1]);
     return v + w.cross(p_W - X_WB_[id].translation());
   }
-  // The force on body a at one contact sample (module comment: elastic foundation,
-  // Hunt–Crossley damping, regularized Coulomb friction).
-  ff::Vec3 sample_force(const ff::ContactPoint& p) const {
+  // The force on body a at contact point i of points_ (module comment: elastic foundation,
+  // Hunt–Crossley damping, Coulomb friction with a stick spring).
+  ff::Vec3 sample_force(std::size_t i) const {
+    const ff::ContactPoint& p = points_[i];
     const ff::Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
     const double vn = v.dot(p.n_W);  // > 0: separating
-    const double fn =
-        std::max(0.0, set_.elastic_modulus / set_.layer_thickness * p.area_m2 * p.depth_m * (1 - 1.5 * dissipation_ * vn));
+    const double k_n = set_.elastic_modulus / set_.layer_thickness * p.area_m2;
+    // Hunt–Crossley's damping vanishes with the depth, so a resting part chatters on the layer
+    // by a micrometre, which walks stuck points downhill; the layer's own damping (k·τ) stops it
+    const double fn = std::max(0.0, k_n * (p.depth_m * (1 - 1.5 * dissipation_ * vn) - set_.layer_time_constant * vn));
     const ff::Vec3 vt = v - vn * p.n_W;
-    const double speed = vt.norm();
-    ff::Vec3 f = fn * p.n_W;
-    if (speed > 0)
-      f -= desc_.mu_between(p.body_a, p.body_b) * fn * std::min(1.0, speed / set_.transition_velocity) * vt / speed;
-    return f;
+    const double cap = desc_.mu_between(p.body_a, p.body_b) * fn;
+    // viscous below the transition speed, and the stuck points' spring when the sample has an anchor
+    ff::Vec3 ft = -(cap / set_.transition_velocity) * vt;
+    if (const Anchor* an = anchor_of(i)) ft -= set_.stick_stiffness_ratio * k_n * (stretch(p, *an) + set_.layer_time_constant * vt);
+    const double len = ft.norm();
+    if (len > cap) ft *= cap / len;
+    return fn * p.n_W + ft;
+  }
+  // The tangential displacement of a's anchored material point from b's since they stuck.
+  ff::Vec3 stretch(const ff::ContactPoint& p, const Anchor& an) const {
+    const ff::Vec3 d = X_WB_[p.body_a] * an.s_A - (p.body_b < 0 ? an.s_B : ff::Vec3(X_WB_[p.body_b] * an.s_B));
+    return d - p.n_W * p.n_W.dot(d);
+  }
+  static unsigned long long anchor_key(const ff::ContactPoint& p) {
+    return static_cast<unsigned long long>(p.feature) ^ (static_cast<unsigned long long>(p.body_a + 1) << 40) ^
+           (static_cast<unsigned long long>(p.body_b + 1) << 52);
+  }
+  // The anchor of points_[i], if its sample has stuck since an earlier step: the entry at the
+  // same index when the list has not changed, else by key.
+  const Anchor* anchor_of(std::size_t i) const {
+    const unsigned long long key = anchor_key(points_[i]);
+    if (i < anchors_.size() && anchors_[i].key == key) return &anchors_[i];
+    const auto it = anchor_index_.find(key);
+    return it == anchor_index_.end() ? nullptr : &anchors_[it->second];
+  }
+  // At the end of a step (an accepted state, X_WB_ and points_ of it): every point in contact
+  // gets an anchor — its sample's old one, slid back along the stretch to where the spring
+  // pulls with μ·f_n if it pulled harder (the points slipped), or a new one where it is now.
+  void update_anchors() {
+    next_anchors_.clear();
+    anchor_used_.assign(anchors_.size(), 0);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const ff::ContactPoint& p = points_[i];
+      const Pose X_WA = X_WB_[p.body_a];
+      const Pose X_WBb = p.body_b < 0 ? Pose::Identity() : X_WB_[p.body_b];
+      Anchor an{anchor_key(p), X_WA.inverse() * p.p_W, X_WBb.inverse() * p.p_W, 0};
+      if (const Anchor* old = anchor_of(i); old && set_.stick_stiffness_ratio > 0) {
+        anchor_used_[static_cast<std::size_t>(old - anchors_.data())] = 1;
+        an = *old;
+        an.idle_steps = 0;
+        const ff::Vec3 u = stretch(p, an);
+        const double k_n = set_.elastic_modulus / set_.layer_thickness * p.area_m2;
+        const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
+        const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
+        if (pull > cap) an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
+      }
+      next_anchors_.push_back(an);
+    }
+    // A resting part on its elastic layer chatters by a micrometre (Hunt–Crossley damping
+    // vanishes with the depth), so samples leave contact for a few steps and come back where
+    // they were: their anchors are kept for kAnchorIdleSteps.
+    for (std::size_t j = 0; j < anchors_.size(); ++j)
+      if (!anchor_used_[j] && anchors_[j].idle_steps < kAnchorIdleSteps) {
+        next_anchors_.push_back(anchors_[j]);
+        ++next_anchors_.back().idle_steps;
+      }
+    anchors_.swap(next_anchors_);
+    anchor_index_.clear();
+    for (std::size_t i = 0; i < anchors_.size(); ++i) anchor_index_.emplace(anchors_[i].key, i);
+  }
+  void forget_anchors() {
+    anchors_.clear();
+    anchor_index_.clear();
   }
 
  public:
@@ -346,8 +428,9 @@ class SimbodyWorld final : public ff::World {
     // spatial force per body handed to Simbody)
     F_W_.assign(desc_.bodies.size(), ff::Vec3::Zero());
     M_W_.assign(desc_.bodies.size(), ff::Vec3::Zero());
-    for (const ff::ContactPoint& p : points_) {
-      const ff::Vec3 f = sample_force(p);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      const ff::ContactPoint& p = points_[i];
+      const ff::Vec3 f = sample_force(i);
       for (int side = 0; side < 2; ++side) {
         const int id = side == 0 ? p.body_a : p.body_b;
         if (id < 0) continue;
@@ -380,6 +463,7 @@ class SimbodyWorld final : public ff::World {
       report_pair(first, end);
       first = end;
     }
+    update_anchors();
   }
   void report_pair(std::size_t first, std::size_t end) {
     const std::size_t n = end - first;
@@ -404,7 +488,7 @@ class SimbodyWorld final : public ff::World {
         const double d = (at(i).p_W - at(picked_[k]).p_W).squaredNorm();
         if (d < best) best = d, nearest = k;
       }
-      const ff::Vec3 f = sample_force(at(i));
+      const ff::Vec3 f = sample_force(first + i);
       const double fn = std::max(f.dot(at(i).n_W), 1e-12);
       ff::Contact& c = contacts_[base + nearest];
       c.f_a_W += f;
@@ -443,7 +527,13 @@ class SimbodyWorld final : public ff::World {
   std::vector<double> pick_dist_;     // report_pair's scratch
   std::vector<std::size_t> picked_;
   static constexpr std::size_t kReportPoints = 8;
-  mutable std::vector<ff::Vec3> F_W_, M_W_;  // per body: the contacts' force, and moment about its origin
+  mutable std::vector<ff::Vec3> F_W_, M_W_;
+  // Friction anchors of the samples in contact at the last step's end (update_anchors),
+  // aligned with that step's points_, and by key.
+  std::vector<Anchor> anchors_, next_anchors_;
+  std::unordered_map<unsigned long long, std::size_t> anchor_index_;
+  std::vector<char> anchor_used_;
+  static constexpr int kAnchorIdleSteps = 20;  // per body: the contacts' force, and moment about its origin
 
 };
 
@@ -472,7 +562,7 @@ class SimbodyEngine final : public ff::Engine {
   }
 };
 
-const char* const kCaps[] = {"core-contacts", "compliant-contact", "regularized-friction", "kinematic-base", "coupled-fingers",
+const char* const kCaps[] = {"core-contacts", "compliant-contact", "stiction", "kinematic-base", "coupled-fingers",
                              "contact-forces", nullptr};
 
 }  // namespace

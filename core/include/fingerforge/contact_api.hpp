@@ -21,6 +21,10 @@ struct ContactPoint {
   Vec3 n_W = Vec3::UnitZ();  ///< unit normal, pointing from b into a (the way b pushes a)
   double depth_m = 0;        ///< penetration along n_W, > 0
   double area_m2 = 0;        ///< surface area this point stands for (compliant contact models)
+  /// Which surface sample made the point (which side of the pair, and its index), the same
+  /// from step to step while that sample stays in contact: engines that keep state per contact
+  /// (a friction anchor) key it on (body_a, body_b, feature).
+  long long feature = -1;
 };
 
 /// A contact generator for one world: not thread-safe, one per world; reusable step after step
