@@ -38,9 +38,9 @@ function(ff_test name label)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${name} PRIVATE ${FF_TEST_DEFS})
   # Slow: the CliSlow suites (the paper's full sweeps), and the grasp-protocol cases on
-  # Simbody, whose compliant contact costs 20–250 s per grasp on core's contacts (its
-  # analytic cases stay in the physics label).
-  set(slow_tests "*Slow.*:*EngineGrasp.*/simbody:*ContactPhysics.*/simbody")
+  # Simbody, whose compliant contact costs 20–200 s per case (its analytic and contact-physics
+  # cases stay in the physics label: 3–90 s each).
+  set(slow_tests "*Slow.*:*EngineGrasp.*/simbody")
   gtest_discover_tests(${name} TEST_FILTER "-${slow_tests}" PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   gtest_discover_tests(${name} TEST_FILTER "${slow_tests}" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -244,11 +244,9 @@ TEST(FieldContacts, SphereAndCylinderOnAPlaneGiveTheAnalyticNormalAndDepth) {
   }
 }
 
-// A query reused step after step (it keeps near lists of the samples close to the other field,
-// field_contacts.cpp) returns exactly what a fresh query returns at every pose: a cylinder
-// pressed into a slab wanders in steps of 0.005–0.05 mm and 0.005–0.05° (a held part, and one
-// sliding) and, every 40 steps, jumps 2 mm (the lists must be rebuilt).
-TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
+namespace {
+// A static fixture (body 0) and a free object (body 1) at the origin.
+WorldDesc fixture_and_object() {
   WorldDesc d;
   BodyDesc slab;
   slab.role = BodyRole::Fixture;
@@ -257,8 +255,22 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
   BodyDesc o;
   o.role = BodyRole::Object;
   d.bodies.push_back(o);
+  return d;
+}
+// A 60 × 60 × 10 mm slab whose top face is z = 0.
+std::shared_ptr<const SolidField> slab_field() {
+  return cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{});
+}
+}  // namespace
+
+// A query reused step after step (it keeps near lists of the samples close to the other field,
+// field_contacts.cpp) returns exactly what a fresh query returns at every pose: a cylinder
+// pressed into a slab wanders in steps of 0.005–0.05 mm and 0.005–0.05° (a held part, and one
+// sliding) and, every 40 steps, jumps 2 mm (the lists must be rebuilt).
+TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
+  const WorldDesc d = fixture_and_object();
   const auto model = contact_model_for(
-      d, {cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{}),
+      d, {slab_field(),
           cached_solid_field(make_cylinder_mesh(0.01, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
                              FieldSettings{})});
   auto reused = model->make_query();
@@ -301,17 +313,7 @@ TEST(FieldContacts, TrackedContactsFollowTheBodiesUntilTheyHaveMovedTheTolerance
   const auto cube = cached_solid_field(make_box_mesh(Vec3(0.005, 0.005, 0.005), Pose::Identity()), FieldSettings{});
   for (bool ground : {false, true}) {
     SCOPED_TRACE(ground ? "ground plane" : "slab");
-    WorldDesc d;
-    BodyDesc slab;
-    slab.role = BodyRole::Fixture;
-    slab.dynamic = false;
-    d.bodies.push_back(slab);
-    BodyDesc o;
-    o.role = BodyRole::Object;
-    d.bodies.push_back(o);
-    const auto slab_field =
-        ground ? nullptr : cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{});
-    const auto model = contact_model_for(d, {slab_field, cube}, ground);
+    const auto model = contact_model_for(fixture_and_object(), {ground ? nullptr : slab_field(), cube}, ground);
     auto q = model->make_query();
     const double tol = 1e-5;
     const Pose X0 = make_pose(Vec3(0.001, 0.002, 0.005 - 1e-4), Vec3(0, 0, 0.3));
