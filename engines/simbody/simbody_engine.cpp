@@ -550,7 +550,7 @@ void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spatial
 class SimbodyEngine final : public ff::Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
-  std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, regularized friction)"; }
+  std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, Coulomb friction with a stick spring)"; }
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override {
     Settings check(d.settings);  // throws std::invalid_argument naming a bad setting
     (void)check;
