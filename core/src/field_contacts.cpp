@@ -171,12 +171,12 @@ bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose
   if (!u.valid || u.manifold != manifold) return false;
   const Pose X_WA = X_WB[a];
   const Pose X_WBb = b < 0 ? Pose::Identity() : X_WB[b];
-  // every point of either surface: b's samples seen from a, and a's from b
-  const Pose X_ab = X_WA.inverse() * X_WBb;
   const double r_a = model_.bodies[a].field->sample_radius_m();
   if (b < 0) {
     if (motion_bound(u.X_ab, X_WA, r_a) >= tolerance_m) return false;
   } else {
+    // every point of either surface: b's samples seen from a, and a's from b
+    const Pose X_ab = X_WA.inverse() * X_WBb;
     const double r_b = model_.bodies[b].field->sample_radius_m();
     if (motion_bound(u.X_ab, X_ab, r_b) >= tolerance_m || motion_bound(u.X_ab.inverse(), X_ab.inverse(), r_a) >= tolerance_m)
       return false;

@@ -343,13 +343,15 @@ class SimbodyWorld final : public ff::World {
     const ff::Vec3 w = from_simtk(V_WB_[id][0]), v = from_simtk(V_WB_[id][1]);
     return v + w.cross(p_W - X_WB_[id].translation());
   }
+  // The elastic foundation's normal stiffness under a point's area, N/m.
+  double normal_stiffness(const ff::ContactPoint& p) const { return set_.elastic_modulus / set_.layer_thickness * p.area_m2; }
   // The force on body a at contact point i of points_ (module comment: elastic foundation,
   // Hunt–Crossley damping, Coulomb friction with a stick spring).
   ff::Vec3 sample_force(std::size_t i) const {
     const ff::ContactPoint& p = points_[i];
     const ff::Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
     const double vn = v.dot(p.n_W);  // > 0: separating
-    const double k_n = set_.elastic_modulus / set_.layer_thickness * p.area_m2;
+    const double k_n = normal_stiffness(p);
     // Hunt–Crossley's damping vanishes with the depth, so a resting part chatters on the layer
     // by a micrometre, which walks stuck points downhill; the layer's own damping (k·τ) stops it
     const double fn = std::max(0.0, k_n * (p.depth_m * (1 - 1.5 * dissipation_ * vn) - set_.layer_time_constant * vn));
@@ -395,7 +397,7 @@ class SimbodyWorld final : public ff::World {
         an = *old;
         an.idle_steps = 0;
         const ff::Vec3 u = stretch(p, an);
-        const double k_n = set_.elastic_modulus / set_.layer_thickness * p.area_m2;
+        const double k_n = normal_stiffness(p);
         const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
         const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
         if (pull > cap) an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
@@ -527,13 +529,13 @@ class SimbodyWorld final : public ff::World {
   std::vector<double> pick_dist_;     // report_pair's scratch
   std::vector<std::size_t> picked_;
   static constexpr std::size_t kReportPoints = 8;
-  mutable std::vector<ff::Vec3> F_W_, M_W_;
+  mutable std::vector<ff::Vec3> F_W_, M_W_;  // per body: the contacts' force, and moment about its origin
   // Friction anchors of the samples in contact at the last step's end (update_anchors),
   // aligned with that step's points_, and by key.
   std::vector<Anchor> anchors_, next_anchors_;
   std::unordered_map<unsigned long long, std::size_t> anchor_index_;
   std::vector<char> anchor_used_;
-  static constexpr int kAnchorIdleSteps = 20;  // per body: the contacts' force, and moment about its origin
+  static constexpr int kAnchorIdleSteps = 20;
 
 };
 

@@ -272,11 +272,11 @@ int bench_bare(int n) {
   sim.nominal_record();
   // the same with ODE's contacts found afresh at every step instead of carried with the bodies
   // between refreshes (contact_tracking_mm, docs/engines.md): the cost of that approximation
-  const GraspSimulator tracked = make_sim(*engine, s, object, true, {{"contact_tracking_mm", "0"}});
-  tracked.nominal_record();
+  const GraspSimulator every_step = make_sim(*engine, s, object, true, {{"contact_tracking_mm", "0"}});
+  every_step.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
-  std::vector<double> bare, framework, framework_tracked;
-  long bare_steps = 0, framework_steps = 0, tracked_steps = 0;
+  std::vector<double> bare, framework, framework_every_step;
+  long bare_steps = 0, framework_steps = 0, every_step_steps = 0;
   int same_outcome = 0;
   double lifted = 0;
   for (int i = 0; i < n; ++i) {
@@ -287,9 +287,9 @@ int bench_bare(int n) {
     const GraspRecord r = sim.run(grasps[i].X_OT);
     framework.push_back(r.wall_ms);
     framework_steps += r.steps;
-    const GraspRecord t = tracked.run(grasps[i].X_OT);
-    framework_tracked.push_back(t.wall_ms);
-    tracked_steps += t.steps;
+    const GraspRecord t = every_step.run(grasps[i].X_OT);
+    framework_every_step.push_back(t.wall_ms);
+    every_step_steps += t.steps;
     same_outcome += t.outcome == r.outcome;
   }
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
@@ -298,10 +298,10 @@ int bench_bare(int n) {
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
               p90(framework), framework_steps / n);
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
-              "  contacts found every step", n, median(framework_tracked), p90(framework_tracked), tracked_steps / n,
+              "  contacts found every step", n, median(framework_every_step), p90(framework_every_step), every_step_steps / n,
               same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f)\n", median(framework) / median(bare),
-              median(framework_tracked) / median(bare));
+              median(framework_every_step) / median(bare));
   return 0;
 }
 

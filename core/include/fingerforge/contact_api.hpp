@@ -1,9 +1,9 @@
 // Contacts as core hands them to an engine (C++17; part of the engine API). Core owns all
 // contact geometry: every solid carries a signed distance field and surface samples
 // (solid_field.hpp), and per step a ContactQuery turns the bodies' poses into contact points.
-// An engine asks for them (ODE and Bullet once per step, Simbody at every force evaluation of
-// its integrator, tracked between refreshes) and only integrates dynamics, so a slope, a thin wall or an imprint rim
-// means the same thing on every engine.
+// An engine asks for them (Bullet once per step, ODE once per step and tracked between
+// refreshes, Simbody at every force evaluation of its integrator, tracked) and only integrates
+// dynamics, so a slope, a thin wall or an imprint rim means the same thing on every engine.
 //
 // Units SI. Frames: W world.
 #pragma once
