@@ -19,6 +19,7 @@
 
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
+#include "fingerforge/friction_anchors.hpp"
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/plugin_api.hpp"
 
@@ -51,11 +52,16 @@ struct Settings {
   // 0.55 m/s² (Coulomb). ERP 0.02 does the same (2.84 mm; incline too slow); 2000 iterations
   // 1.93 mm: the iterations do not converge to the wedged solution.
   double linear_slop_m = 0.0;
+  // ContactQuery::find_tracked's tolerance (0: contacts found afresh every step)
+  double contact_tracking_m = 1e-6;
+  // Share of a stuck contact's drift from its friction anchor (friction_anchors.hpp) that its
+  // friction rows are asked to undo in one step (0: friction opposes velocity only)
+  double anchor_erp = 0.1;
 
   static std::map<std::string, std::string> defaults() {
     return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
-            {"linear_slop_mm", "0"}};
+            {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -68,6 +74,8 @@ struct Settings {
       else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
       else if (k == "split_impulse") split_impulse = num(0, 1) != 0;
       else if (k == "linear_slop_mm") linear_slop_m = num(0, 1) * 1e-3;
+      else if (k == "contact_tracking_mm") contact_tracking_m = num(0, 1) * 1e-3;
+      else if (k == "anchor_erp") anchor_erp = num(0, 1);
       else throw unknown_setting("bullet", k, defaults());
     }
   }
@@ -141,6 +149,7 @@ class BulletWorld final : public World {
     }
   }
   void set_body_pose(int id, const Pose& X_WB) override {
+    anchors_.clear();
     btRigidBody* b = bodies_[id];
     if (!b) return;
     const btTransform T = bt(X_WB * X_BC_[id]);
@@ -165,6 +174,7 @@ class BulletWorld final : public World {
     }
     world_.stepSimulation(dt, 0, dt);
     read_contacts();
+    update_anchors();
   }
   BodyState body_state(int id) const override {
     BodyState s;
@@ -302,7 +312,7 @@ class BulletWorld final : public World {
     points_.clear();
     if (!query_) return;
     for (std::size_t i = 0; i < bodies_.size(); ++i) X_WB_[i] = body_state(static_cast<int>(i)).X_WB;
-    query_->find(X_WB_, true, points_);
+    query_->find_tracked(X_WB_, true, set_.contact_tracking_m, points_);
     for (Slot& slot : slots_) slot.used = false;
     active_.clear();
     for (std::size_t begin = 0; begin < points_.size();) {
@@ -321,7 +331,7 @@ class BulletWorld final : public World {
       for (std::size_t first = begin; first < end; first += MANIFOLD_CACHE_SIZE) {
         btPersistentManifold* m = manifold(a, b, static_cast<int>((first - begin) / MANIFOLD_CACHE_SIZE));
         active_.push_back(m);
-        for (std::size_t i = first; i < std::min(end, first + MANIFOLD_CACHE_SIZE); ++i) m->addManifoldPoint(manifold_point(points_[i], *A, *B), true);
+        for (std::size_t i = first; i < std::min(end, first + MANIFOLD_CACHE_SIZE); ++i) m->addManifoldPoint(manifold_point(i, *A, *B), true);
       }
       begin = end;
     }
@@ -336,7 +346,8 @@ class BulletWorld final : public World {
     }
   }
 
-  btManifoldPoint manifold_point(const ContactPoint& p, const btRigidBody& A, const btRigidBody& B) const {
+  btManifoldPoint manifold_point(std::size_t i, const btRigidBody& A, const btRigidBody& B) const {
+    const ContactPoint& p = points_[i];
     const btVector3 n = bt(p.n_W);
     const btVector3 on_B = bt(Vec3(p.p_W + 0.5 * p.depth_m * p.n_W)), on_A = bt(Vec3(p.p_W - 0.5 * p.depth_m * p.n_W));
     btManifoldPoint pt(A.getWorldTransform().invXform(on_A), B.getWorldTransform().invXform(on_B), n, -p.depth_m);
@@ -346,6 +357,16 @@ class BulletWorld final : public World {
     pt.m_combinedRestitution = desc_.material.restitution;
     btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    // A stuck point's friction rows aim to bring its two anchored material points back together
+    // (Bullet's target relative velocity of A against B along each friction direction), so
+    // that a drift the iterations leave — the push-out of a wedged part along slanted normals —
+    // does not add up step after step.
+    if (const FrictionAnchor* an = anchors_.find(points_, i)) {
+      const Vec3 u = FrictionAnchors::stretch(p, *an, X_WB_);
+      const double k = -set_.anchor_erp / desc_.time_step_s;
+      pt.m_contactMotion1 = k * u.dot(ff3(pt.m_lateralFrictionDir1));
+      pt.m_contactMotion2 = k * u.dot(ff3(pt.m_lateralFrictionDir2));
+    }
     const btManifoldPoint* near = nullptr;
     btScalar best = kWarmStartMatch_m * kWarmStartMatch_m;
     for (const btManifoldPoint& o : old_) {
@@ -367,6 +388,7 @@ class BulletWorld final : public World {
   // the order core gave them).
   void read_contacts() {
     contacts_.clear();
+    slipping_.clear();
     const double dt = desc_.time_step_s;
     for (const btPersistentManifold* pm : active_) {
       const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
@@ -382,8 +404,23 @@ class BulletWorld final : public World {
                    ff3(p.m_lateralFrictionDir2) * p.m_appliedImpulseLateral2) /
                   dt;
         contacts_.push_back(c);
+        // at the friction bound (both directions are boxed by μ times the normal impulse): slipping
+        const double cap = p.m_combinedFriction * std::max(0.0, static_cast<double>(p.getAppliedImpulse()));
+        slipping_.push_back(std::max(std::abs(p.m_appliedImpulseLateral1), std::abs(p.m_appliedImpulseLateral2)) >= kSlipShare * cap);
       }
     }
+  }
+
+  // Every point of the step just taken keeps its sample's anchor while it stuck, and gets a new
+  // one where it is when it slipped (or is new); anchors of samples out of contact are kept a
+  // few steps, as a resting part loses and regains a contact.
+  static constexpr double kSlipShare = 0.99;
+  static constexpr int kAnchorIdleSteps = 20;
+  void update_anchors() {
+    if (set_.anchor_erp <= 0 || contacts_.size() != points_.size()) return;
+    anchors_.update(points_, X_WB_, kAnchorIdleSteps, [&](std::size_t i, FrictionAnchor& an, const FrictionAnchor& fresh) {
+      if (slipping_[i]) an = fresh;
+    });
   }
 
   WorldDesc desc_;
@@ -415,6 +452,8 @@ class BulletWorld final : public World {
   Vec3 axis_W_ = Vec3::UnitX(), v_base_ = Vec3::Zero(), w_base_ = Vec3::Zero();
   double motor_speed_ = 0, motor_force_ = 0, last_q_[2] = {0, 0};
   std::vector<Contact> contacts_;
+  std::vector<bool> slipping_;  // per contact of the last step: friction at its bound
+  FrictionAnchors anchors_;     // where the last step's points stuck
 };
 
 class BulletEngine final : public Engine {

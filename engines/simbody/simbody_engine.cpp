@@ -35,9 +35,9 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "fingerforge/contact_reduction.hpp"
+#include "fingerforge/friction_anchors.hpp"
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/finger_coupling.hpp"
 #include "fingerforge/number_text.hpp"
@@ -140,14 +140,6 @@ class ContactForces : public SimTK::Force::Custom::Implementation {
   const SimbodyWorld* world_;
 };
 
-// Where a contact sample stuck: the material points of a and b that were together then, in
-// their own frames (b's in W for the ground), keyed by the pair and the sample.
-struct Anchor {
-  unsigned long long key;
-  ff::Vec3 s_A, s_B;
-  int idle_steps;  // steps since its sample was last in contact
-};
-
 class SimbodyWorld final : public ff::World {
  public:
   SimbodyWorld(const ff::WorldDesc& d) : desc_(d), set_(d.settings), matter_(system_), forces_(system_) {
@@ -213,13 +205,13 @@ class SimbodyWorld final : public ff::World {
     integ_->reinitialize(SimTK::Stage::Dynamics, false);
   }
   void set_finger_position(double q) override {
-    forget_anchors();
+    anchors_.clear();
     state_ = integ_->getState();
     for (int side = 0; side < 2; ++side) slider(side).setOneQ(state_, SimTK::MobilizerQIndex(0), q);
     restart();
   }
   void set_body_pose(int id, const Pose& X_WB) override {
-    forget_anchors();
+    anchors_.clear();
     if (mobods_[id] == SimTK::GroundIndex) return;
     state_ = integ_->getState();
     mobod(id).setQToFitTransform(state_, to_simtk(X_WB));
@@ -359,66 +351,35 @@ class SimbodyWorld final : public ff::World {
     const double cap = desc_.mu_between(p.body_a, p.body_b) * fn;
     // viscous below the transition speed, and the stuck points' spring when the sample has an anchor
     ff::Vec3 ft = -(cap / set_.transition_velocity) * vt;
-    if (const Anchor* an = anchor_of(i)) ft -= set_.stick_stiffness_ratio * k_n * (stretch(p, *an) + set_.layer_time_constant * vt);
+    if (const ff::FrictionAnchor* an = anchors_.find(points_, i))
+      ft -= set_.stick_stiffness_ratio * k_n * (ff::FrictionAnchors::stretch(p, *an, X_WB_) + set_.layer_time_constant * vt);
     const double len = ft.norm();
     if (len > cap) ft *= cap / len;
     return fn * p.n_W + ft;
   }
-  // The tangential displacement of a's anchored material point from b's since they stuck.
-  ff::Vec3 stretch(const ff::ContactPoint& p, const Anchor& an) const {
-    const ff::Vec3 d = X_WB_[p.body_a] * an.s_A - (p.body_b < 0 ? an.s_B : ff::Vec3(X_WB_[p.body_b] * an.s_B));
-    return d - p.n_W * p.n_W.dot(d);
-  }
-  static unsigned long long anchor_key(const ff::ContactPoint& p) {
-    return static_cast<unsigned long long>(p.feature) ^ (static_cast<unsigned long long>(p.body_a + 1) << 40) ^
-           (static_cast<unsigned long long>(p.body_b + 1) << 52);
-  }
-  // The anchor of points_[i], if its sample has stuck since an earlier step: the entry at the
-  // same index when the list has not changed, else by key.
-  const Anchor* anchor_of(std::size_t i) const {
-    const unsigned long long key = anchor_key(points_[i]);
-    if (i < anchors_.size() && anchors_[i].key == key) return &anchors_[i];
-    const auto it = anchor_index_.find(key);
-    return it == anchor_index_.end() ? nullptr : &anchors_[it->second];
-  }
   // At the end of a step (an accepted state, X_WB_ and points_ of it): every point in contact
   // gets an anchor — its sample's old one, slid back along the stretch to where the spring
   // pulls with μ·f_n if it pulled harder (the points slipped), or a new one where it is now.
+  // A resting part on its elastic layer chatters by a micrometre (Hunt–Crossley damping
+  // vanishes with the depth), so samples leave contact for a few steps and come back where
+  // they were: their anchors are kept for kAnchorIdleSteps.
   void update_anchors() {
-    next_anchors_.clear();
-    anchor_used_.assign(anchors_.size(), 0);
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      const ff::ContactPoint& p = points_[i];
-      const Pose X_WA = X_WB_[p.body_a];
-      const Pose X_WBb = p.body_b < 0 ? Pose::Identity() : X_WB_[p.body_b];
-      Anchor an{anchor_key(p), X_WA.inverse() * p.p_W, X_WBb.inverse() * p.p_W, 0};
-      if (const Anchor* old = anchor_of(i); old && set_.stick_stiffness_ratio > 0) {
-        anchor_used_[static_cast<std::size_t>(old - anchors_.data())] = 1;
-        an = *old;
-        an.idle_steps = 0;
-        const ff::Vec3 u = stretch(p, an);
-        const double k_n = normal_stiffness(p);
-        const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
-        const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
-        if (pull > cap) an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
-      }
-      next_anchors_.push_back(an);
-    }
-    // A resting part on its elastic layer chatters by a micrometre (Hunt–Crossley damping
-    // vanishes with the depth), so samples leave contact for a few steps and come back where
-    // they were: their anchors are kept for kAnchorIdleSteps.
-    for (std::size_t j = 0; j < anchors_.size(); ++j)
-      if (!anchor_used_[j] && anchors_[j].idle_steps < kAnchorIdleSteps) {
-        next_anchors_.push_back(anchors_[j]);
-        ++next_anchors_.back().idle_steps;
-      }
-    anchors_.swap(next_anchors_);
-    anchor_index_.clear();
-    for (std::size_t i = 0; i < anchors_.size(); ++i) anchor_index_.emplace(anchors_[i].key, i);
-  }
-  void forget_anchors() {
-    anchors_.clear();
-    anchor_index_.clear();
+    anchors_.update(points_, X_WB_, kAnchorIdleSteps,
+                    [&](std::size_t i, ff::FrictionAnchor& an, const ff::FrictionAnchor& fresh) {
+                      const ff::ContactPoint& p = points_[i];
+                      if (set_.stick_stiffness_ratio <= 0) {
+                        an = fresh;
+                        return;
+                      }
+                      const ff::Vec3 u = ff::FrictionAnchors::stretch(p, an, X_WB_);
+                      const double k_n = normal_stiffness(p);
+                      const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
+                      const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
+                      if (pull > cap) {
+                        const Pose X_WBb = ff::FrictionAnchors::pose(X_WB_, p.body_b);
+                        an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
+                      }
+                    });
   }
 
  public:
@@ -530,11 +491,8 @@ class SimbodyWorld final : public ff::World {
   std::vector<std::size_t> picked_;
   static constexpr std::size_t kReportPoints = 8;
   mutable std::vector<ff::Vec3> F_W_, M_W_;  // per body: the contacts' force, and moment about its origin
-  // Friction anchors of the samples in contact at the last step's end (update_anchors),
-  // aligned with that step's points_, and by key.
-  std::vector<Anchor> anchors_, next_anchors_;
-  std::unordered_map<unsigned long long, std::size_t> anchor_index_;
-  std::vector<char> anchor_used_;
+  // Friction anchors of the samples in contact at the last step's end (update_anchors).
+  ff::FrictionAnchors anchors_;
   static constexpr int kAnchorIdleSteps = 20;
 
 };

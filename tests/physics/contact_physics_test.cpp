@@ -60,11 +60,6 @@ TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
     const double y_mm = std::abs(r.X_TO_final.translation().y()) * 1e3;
     if (std::tan(theta) > mu) {
       EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
-    } else if (GetParam() == std::string("bullet")) {
-      // Known open defect, shown as a skip: Bullet's iterations do not converge to the wedged
-      // solution and its ERP push-out walks the peg 1.35 of its 3 mm (docs/engines.md,
-      // `linear_slop_mm`).
-      GTEST_SKIP() << "bullet: the wedged peg creeps to " << y_mm << " mm of its 3 mm (known, docs/engines.md)";
     } else {
       EXPECT_NEAR(y_mm, 3.0, 0.3) << "the peg is wedged: friction holds it where it first touched";
     }
