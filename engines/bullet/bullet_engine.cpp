@@ -44,15 +44,16 @@ struct Settings {
   double coupling_stiffness = 1e3;
   double coupling_damping = 20;
   bool split_impulse = true;
-  // Penetration shallower than this is not corrected (Bullet's linear slop). Off by default, and
-  // a known open trade-off: the ERP push-out of a wedged part's shallow resting contacts, every
-  // step along both flanks' normals, walks a peg jammed in a 30° V-groove at μ = 0.8 (tan 30° <
-  // μ: it must stay put) 1.35 of its 3 mm to the groove's bottom; a slop of 0.01–0.03 mm holds
-  // it there (within 0.11 mm), but then a block on an incline slides at 0.25 instead of
-  // 0.55 m/s² (Coulomb). ERP 0.02 does the same (2.84 mm; incline too slow); 2000 iterations
-  // 1.93 mm: the iterations do not converge to the wedged solution.
+  // Penetration shallower than this is not corrected (Bullet's linear slop). Off: the ERP push-out
+  // of a wedged part's shallow resting contacts, every step along both flanks' normals, walked a
+  // peg jammed in a 30° V-groove at μ = 0.8 (tan 30° < μ: it must stay put) 1.35 of its 3 mm to
+  // the groove's bottom; a slop of 0.01–0.03 mm held it but made a block on an incline slide at
+  // 0.25 instead of 0.55 m/s² (Coulomb). Tracked contacts and the friction anchors hold it now.
   double linear_slop_m = 0.0;
-  // ContactQuery::find_tracked's tolerance (0: contacts found afresh every step)
+  // ContactQuery::find_tracked's tolerance (0: contacts found afresh every step). Tracked, a
+  // stuck point keeps its sample and so its anchor; found afresh every step the manifold picks
+  // other samples, whose anchors (kept 20 steps out of contact) are stale, and a thin wall
+  // pinched by fingers tilted 8° slipped 3.4 mm (1 mm allowed)
   double contact_tracking_m = 1e-6;
   // Share of a stuck contact's drift from its friction anchor (friction_anchors.hpp) that its
   // friction rows are asked to undo in one step (0: friction opposes velocity only)
