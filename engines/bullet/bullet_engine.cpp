@@ -58,11 +58,20 @@ struct Settings {
   // Share of a stuck contact's drift from its friction anchor (friction_anchors.hpp) that its
   // friction rows are asked to undo in one step (0: friction opposes velocity only)
   double anchor_erp = 0.1;
+  // Contact compliance per point (Bullet's BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING: the
+  // point's ERP and CFM from a spring and a damper; 0: rigid points at the solver's ERP). The
+  // default is ODE's contact softness (CFM 1e-6) at Bullet's ERP 0.1: dt·k/(dt·k + c) = 0.1 and
+  // 1/(dt·k + c) = 1e-6 at 1 ms. Rigid, a perturbed heatshield part in its imprint fingers bore
+  // on 1–3 points per finger and rolled out of them (14 of the 100 evaluation grasps dropped, 9
+  // with it); ODE's own 2e8 / 8e5 (ERP 0.2) left the bracket's fingers unrested in 14 sweep grasps.
+  double contact_stiffness_n_m = 1e8;
+  double contact_damping_n_s_m = 9e5;
 
   static std::map<std::string, std::string> defaults() {
     return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
-            {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"}};
+            {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"},
+            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -77,6 +86,8 @@ struct Settings {
       else if (k == "linear_slop_mm") linear_slop_m = num(0, 1) * 1e-3;
       else if (k == "contact_tracking_mm") contact_tracking_m = num(0, 1) * 1e-3;
       else if (k == "anchor_erp") anchor_erp = num(0, 1);
+      else if (k == "contact_stiffness_n_m") contact_stiffness_n_m = num(0, 1e12);
+      else if (k == "contact_damping_n_s_m") contact_damping_n_s_m = num(0, 1e12);
       else throw unknown_setting("bullet", k, defaults());
     }
   }
@@ -358,6 +369,11 @@ class BulletWorld final : public World {
     pt.m_combinedRestitution = desc_.material.restitution;
     btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    if (set_.contact_stiffness_n_m > 0) {
+      pt.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
+      pt.m_combinedContactStiffness1 = set_.contact_stiffness_n_m;
+      pt.m_combinedContactDamping1 = set_.contact_damping_n_s_m;
+    }
     // A stuck point's friction rows aim to bring its two anchored material points back together
     // (Bullet's target relative velocity of A against B along each friction direction), so
     // that a drift the iterations leave — the push-out of a wedged part along slanted normals —
