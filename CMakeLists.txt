@@ -90,6 +90,11 @@ function(ff_add_plugin target)
     LIBRARY_OUTPUT_DIRECTORY ${FF_PLUGIN_BUILD_DIR}
     CXX_VISIBILITY_PRESET hidden)
   install(TARGETS ${target} LIBRARY DESTINATION lib/fingerforge/plugins)
+  # the engines built, by registry name: the physics tests check that each one loaded
+  if(target MATCHES "^ff-engine-(.+)$")
+    set_property(GLOBAL APPEND PROPERTY FF_ENGINES_BUILT ${CMAKE_MATCH_1})
+    set_property(GLOBAL APPEND PROPERTY FF_ENGINE_TARGETS ${target})
+  endif()
 endfunction()
 
 add_subdirectory(core)

@@ -51,8 +51,13 @@ ff_test(unit_tests unit
 target_link_libraries(unit_tests PRIVATE fcl)  # FCL: the exact reference of the contact-geometry tests
 ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp physics/contact_physics_test.cpp)
 add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-no-entry test-plugin-duplicate)
-# every engine plugin, built before the tests are listed: the physics tests run once per engine found
-add_dependencies(physics_tests ff-engine-ode ff-engine-bullet ff-engine-simbody)
+# every engine plugin, built before the tests are listed: the physics tests run once per engine
+# found, and EngineCoverage checks that "found" is every engine this build made
+get_property(ff_engines_built GLOBAL PROPERTY FF_ENGINES_BUILT)
+get_property(ff_engine_targets GLOBAL PROPERTY FF_ENGINE_TARGETS)
+string(JOIN "," ff_engines_built_csv ${ff_engines_built})
+target_compile_definitions(physics_tests PRIVATE FF_ENGINES_BUILT="${ff_engines_built_csv}")
+add_dependencies(physics_tests ${ff_engine_targets})
 ff_test(fingers_tests unit unit/fingers_test.cpp unit/clearance_test.cpp unit/finger_mount_test.cpp unit/part_setup_test.cpp)
 ff_test(design_tests unit unit/design_test.cpp)
 add_dependencies(design_tests ff-optimizer-nlopt)

@@ -4,7 +4,8 @@
 // pre-tick callback turns core's manifold of every touching pair into Bullet persistent
 // manifolds (at most 4 points each, so a pair may take several), which the sequential-impulse
 // solver then treats like its own. Each point carries its pair's μ itself, so Bullet's product
-// of per-body friction values never enters. The gripper: a kinematic base, two fingers on
+// of per-body friction values never enters; and ODE's contact softness, and a friction anchor
+// where it stuck (friction_anchors.hpp). The gripper: a kinematic base, two fingers on
 // btSliderConstraints with velocity motors capped at the grip force, coupled by the same
 // centring feedback and rack spring as in the ODE engine.
 #include <btBulletDynamicsCommon.h>

@@ -2,12 +2,14 @@
 // the engine against mechanics, not against its own earlier output.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
 
 #include "fingerforge/engine_api.hpp"
 #include "fingerforge/field_contacts.hpp"
+#include "fingerforge/number_text.hpp"
 #include "fingerforge/registry.hpp"
 #include "engine_test.hpp"
 
@@ -172,3 +174,32 @@ TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);
+
+// The per-engine suites run over the engines the registry finds, so an engine plugin that fails
+// to load (a missing symbol, a stale API version) would lose its cases without a failure. CMake
+// passes the engines this build made (FF_ENGINES_BUILT): each must load, be among the suites'
+// parameters, and have its analytic, grasp and contact-physics cases registered in this binary.
+TEST(EngineCoverage, EveryEngineBuiltLoadsAndHasItsPhysicsCases) {
+  const std::vector<std::string> built = comma_list(FF_ENGINES_BUILT);
+  ASSERT_FALSE(built.empty()) << "CMake passed no engine";
+  const std::vector<std::string> params = test::engine_names();
+  for (const std::string& name : built) {
+    SCOPED_TRACE(name);
+    std::string refused;
+    for (const PluginRefusal& r : Registry::global().refusals()) refused += "\n  " + r.path.string() + ": " + r.reason;
+    EXPECT_NE(Registry::global().find(PluginKind::Engine, name), nullptr) << "engine plugin not loaded; refusals:" << refused;
+    EXPECT_NE(std::find(params.begin(), params.end(), name), params.end());
+    std::map<std::string, int> cases;  // per suite, this engine's cases
+    const ::testing::UnitTest& ut = *::testing::UnitTest::GetInstance();
+    for (int i = 0; i < ut.total_test_suite_count(); ++i) {
+      const ::testing::TestSuite& suite = *ut.GetTestSuite(i);
+      for (int j = 0; j < suite.total_test_count(); ++j) {
+        const std::string test = suite.GetTestInfo(j)->name();
+        if (test.size() > name.size() && test.compare(test.size() - name.size() - 1, std::string::npos, "/" + name) == 0)
+          ++cases[suite.name()];
+      }
+    }
+    for (const char* suite : {"AllEngines/EnginePhysics", "AllEngines/EngineGrasp", "AllEngines/ContactPhysics"})
+      EXPECT_GE(cases[suite], 3) << suite << " has " << cases[suite] << " cases for " << name;
+  }
+}
