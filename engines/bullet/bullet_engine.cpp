@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <stdexcept>
 
 #include "fingerforge/engine_api.hpp"
@@ -67,12 +68,22 @@ struct Settings {
   // with it); ODE's own 2e8 / 8e5 (ERP 0.2) left the bracket's fingers unrested in 14 sweep grasps.
   double contact_stiffness_n_m = 1e8;
   double contact_damping_n_s_m = 9e5;
+  // Torsional friction of the patch a point stands for, as a share of a uniformly pressed
+  // disc's (2/3)·μ·N·a, a = √(A/π) for the point's area A (ContactPoint::area_m2: the pair's
+  // touching area over its points); 0: none (the default). A point contact resists no twist
+  // about its normal: a heatshield part pinched off its imprint at one point per finger swings
+  // about the line through them during the lift (9 of the 100 evaluation grasps dropped; none
+  // at 1). Off because it counts twice where a pair's points are spread: their tangential
+  // friction already resists the twist (a flat disc's manifold keeps points near its rim, so
+  // about μ·m·g·R against the analytic (2/3)·μ·m·g·R: reasoned from the reduction, not
+  // measured), and each point's share adds (2/3)·μ·N·a on top.
+  double torsional_friction = 0;
 
   static std::map<std::string, std::string> defaults() {
     return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
             {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"},
-            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}};
+            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}, {"torsional_friction", "0"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -89,6 +100,7 @@ struct Settings {
       else if (k == "anchor_erp") anchor_erp = num(0, 1);
       else if (k == "contact_stiffness_n_m") contact_stiffness_n_m = num(0, 1e12);
       else if (k == "contact_damping_n_s_m") contact_damping_n_s_m = num(0, 1e12);
+      else if (k == "torsional_friction") torsional_friction = num(0, 10);
       else throw unknown_setting("bullet", k, defaults());
     }
   }
@@ -321,6 +333,7 @@ class BulletWorld final : public World {
   // sequential-impulse solver starts every step from zero, and a part pinched between two
   // fingers jitters: a U-channel wall lost and regained contact with a finger step to step.
   static constexpr double kWarmStartMatch_m = 0.0001;
+  static constexpr double kNoRollingFriction_m = 1e-12;
   void inject_contacts() {
     points_.clear();
     if (!query_) return;
@@ -370,6 +383,13 @@ class BulletWorld final : public World {
     pt.m_combinedRestitution = desc_.material.restitution;
     btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
+    if (set_.torsional_friction > 0) {
+      // Bullet's spinning friction bounds the twist impulse by this length times the normal
+      // impulse; it is applied only together with rolling friction, kept negligible here
+      const double a = std::sqrt(std::max(0.0, p.area_m2) / std::numbers::pi);
+      pt.m_combinedSpinningFriction = set_.torsional_friction * (2.0 / 3.0) * pt.m_combinedFriction * a;
+      pt.m_combinedRollingFriction = kNoRollingFriction_m;
+    }
     if (set_.contact_stiffness_n_m > 0) {
       pt.m_contactPointFlags |= BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING;
       pt.m_combinedContactStiffness1 = set_.contact_stiffness_n_m;
