@@ -68,22 +68,20 @@ struct Settings {
   // with it); ODE's own 2e8 / 8e5 (ERP 0.2) left the bracket's fingers unrested in 14 sweep grasps.
   double contact_stiffness_n_m = 1e8;
   double contact_damping_n_s_m = 9e5;
-  // Torsional friction of the patch a point stands for, as a share of a uniformly pressed
-  // disc's (2/3)·μ·N·a, a = √(A/π) for the point's area A (ContactPoint::area_m2: the pair's
-  // touching area over its points); 0: none (the default). A point contact resists no twist
-  // about its normal: a heatshield part pinched off its imprint at one point per finger swings
-  // about the line through them during the lift (9 of the 100 evaluation grasps dropped; none
-  // at 1). Off because it counts twice where a pair's points are spread: their tangential
-  // friction already resists the twist (a flat disc's manifold keeps points near its rim, so
-  // about μ·m·g·R against the analytic (2/3)·μ·m·g·R: reasoned from the reduction, not
-  // measured), and each point's share adds (2/3)·μ·N·a on top.
-  double torsional_friction = 0;
+  // The twist a pair's points cannot resist, restored as torsional friction (a share; 0: none).
+  // A uniformly pressed patch of area A resists a twist about its normal with up to μ·N times
+  // its mean lever, (2/3)·√(A/π) for a disc; the pair's points resist μ·N times theirs, the mean
+  // distance of the points from their centroid. The shortfall (none for a flat patch, whose
+  // points sit near its rim; nearly all of it when the points are bunched) becomes each point's
+  // spinning friction. Point contacts alone let a heatshield part pinched off its imprint at one
+  // point per finger swing about the line through them during the lift.
+  double torsional_friction = 1;
 
   static std::map<std::string, std::string> defaults() {
     return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
             {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
             {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"},
-            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}, {"torsional_friction", "0"}};
+            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}, {"torsional_friction", "1"}};
   }
   explicit Settings(const std::map<std::string, std::string>& s) {
     for (const auto& [k, v] : s) {
@@ -354,10 +352,12 @@ class BulletWorld final : public World {
           for (int k = 0; k < slot.m->getNumContacts(); ++k) old_.push_back(slot.m->getContactPoint(k));
           slot.m->clearManifold();
         }
+      const double twist_m = set_.torsional_friction * missing_twist_lever(begin, end);
       for (std::size_t first = begin; first < end; first += MANIFOLD_CACHE_SIZE) {
         btPersistentManifold* m = manifold(a, b, static_cast<int>((first - begin) / MANIFOLD_CACHE_SIZE));
         active_.push_back(m);
-        for (std::size_t i = first; i < std::min(end, first + MANIFOLD_CACHE_SIZE); ++i) m->addManifoldPoint(manifold_point(i, *A, *B), true);
+        for (std::size_t i = first; i < std::min(end, first + MANIFOLD_CACHE_SIZE); ++i)
+          m->addManifoldPoint(manifold_point(i, *A, *B, twist_m), true);
       }
       begin = end;
     }
@@ -372,7 +372,29 @@ class BulletWorld final : public World {
     }
   }
 
-  btManifoldPoint manifold_point(std::size_t i, const btRigidBody& A, const btRigidBody& B) const {
+  // Points [begin, end) of one pair: the mean twist lever of their patch as a disc of their
+  // area, (2/3)·√(A/π), less the mean distance of the points from their centroid in the patch's
+  // plane; never negative.
+  double missing_twist_lever(std::size_t begin, std::size_t end) const {
+    double area = 0;
+    Vec3 c = Vec3::Zero(), n = Vec3::Zero();
+    for (std::size_t i = begin; i < end; ++i) {
+      area += points_[i].area_m2;
+      c += points_[i].p_W;
+      n += points_[i].n_W;
+    }
+    const double count = static_cast<double>(end - begin);
+    c /= count;
+    n = n.norm() > 1e-9 ? Vec3(n.normalized()) : points_[begin].n_W;
+    double spread = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const Vec3 d = points_[i].p_W - c;
+      spread += (d - n * n.dot(d)).norm();
+    }
+    return std::max(0.0, (2.0 / 3.0) * std::sqrt(area / std::numbers::pi) - spread / count);
+  }
+
+  btManifoldPoint manifold_point(std::size_t i, const btRigidBody& A, const btRigidBody& B, double twist_m) const {
     const ContactPoint& p = points_[i];
     const btVector3 n = bt(p.n_W);
     const btVector3 on_B = bt(Vec3(p.p_W + 0.5 * p.depth_m * p.n_W)), on_A = bt(Vec3(p.p_W - 0.5 * p.depth_m * p.n_W));
@@ -383,11 +405,10 @@ class BulletWorld final : public World {
     pt.m_combinedRestitution = desc_.material.restitution;
     btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
-    if (set_.torsional_friction > 0) {
-      // Bullet's spinning friction bounds the twist impulse by this length times the normal
+    if (twist_m > 0) {
+      // Bullet's spinning friction bounds a point's twist impulse by this length times its normal
       // impulse; it is applied only together with rolling friction, kept negligible here
-      const double a = std::sqrt(std::max(0.0, p.area_m2) / std::numbers::pi);
-      pt.m_combinedSpinningFriction = set_.torsional_friction * (2.0 / 3.0) * pt.m_combinedFriction * a;
+      pt.m_combinedSpinningFriction = pt.m_combinedFriction * twist_m;
       pt.m_combinedRollingFriction = kNoRollingFriction_m;
     }
     if (set_.contact_stiffness_n_m > 0) {
