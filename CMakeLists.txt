@@ -93,7 +93,6 @@ function(ff_add_plugin target)
   # the engines built, by registry name: the physics tests check that each one loaded
   if(target MATCHES "^ff-engine-(.+)$")
     set_property(GLOBAL APPEND PROPERTY FF_ENGINES_BUILT ${CMAKE_MATCH_1})
-    set_property(GLOBAL APPEND PROPERTY FF_ENGINE_TARGETS ${target})
   endif()
 endfunction()
 

@@ -54,7 +54,7 @@ add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin
 # every engine plugin, built before the tests are listed: the physics tests run once per engine
 # found, and EngineCoverage checks that "found" is every engine this build made
 get_property(ff_engines_built GLOBAL PROPERTY FF_ENGINES_BUILT)
-get_property(ff_engine_targets GLOBAL PROPERTY FF_ENGINE_TARGETS)
+list(TRANSFORM ff_engines_built PREPEND ff-engine- OUTPUT_VARIABLE ff_engine_targets)
 string(JOIN "," ff_engines_built_csv ${ff_engines_built})
 target_compile_definitions(physics_tests PRIVATE FF_ENGINES_BUILT="${ff_engines_built_csv}")
 add_dependencies(physics_tests ${ff_engine_targets})

@@ -472,12 +472,11 @@ class BulletWorld final : public World {
 
   // Every point of the step just taken keeps its sample's anchor while it stuck, and gets a new
   // one where it is when it slipped (or is new); anchors of samples out of contact are kept a
-  // few steps, as a resting part loses and regains a contact.
+  // few steps (FrictionAnchors::kIdleSteps), as a resting part loses and regains a contact.
   static constexpr double kSlipShare = 0.99;
-  static constexpr int kAnchorIdleSteps = 20;
   void update_anchors() {
     if (set_.anchor_erp <= 0 || contacts_.size() != points_.size()) return;
-    anchors_.update(points_, X_WB_, kAnchorIdleSteps, [&](std::size_t i, FrictionAnchor& an, const FrictionAnchor& fresh) {
+    anchors_.update(points_, X_WB_, [&](std::size_t i, FrictionAnchor& an, const FrictionAnchor& fresh) {
       if (slipping_[i]) an = fresh;
     });
   }

@@ -362,24 +362,23 @@ class SimbodyWorld final : public ff::World {
   // pulls with μ·f_n if it pulled harder (the points slipped), or a new one where it is now.
   // A resting part on its elastic layer chatters by a micrometre (Hunt–Crossley damping
   // vanishes with the depth), so samples leave contact for a few steps and come back where
-  // they were: their anchors are kept for kAnchorIdleSteps.
+  // they were: their anchors are kept for FrictionAnchors::kIdleSteps.
   void update_anchors() {
-    anchors_.update(points_, X_WB_, kAnchorIdleSteps,
-                    [&](std::size_t i, ff::FrictionAnchor& an, const ff::FrictionAnchor& fresh) {
-                      const ff::ContactPoint& p = points_[i];
-                      if (set_.stick_stiffness_ratio <= 0) {
-                        an = fresh;
-                        return;
-                      }
-                      const ff::Vec3 u = ff::FrictionAnchors::stretch(p, an, X_WB_);
-                      const double k_n = normal_stiffness(p);
-                      const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
-                      const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
-                      if (pull > cap) {
-                        const Pose X_WBb = ff::FrictionAnchors::pose(X_WB_, p.body_b);
-                        an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
-                      }
-                    });
+    anchors_.update(points_, X_WB_, [&](std::size_t i, ff::FrictionAnchor& an, const ff::FrictionAnchor& fresh) {
+      const ff::ContactPoint& p = points_[i];
+      if (set_.stick_stiffness_ratio <= 0) {
+        an = fresh;
+        return;
+      }
+      const ff::Vec3 u = ff::FrictionAnchors::stretch(p, an, X_WB_);
+      const double k_n = normal_stiffness(p);
+      const double cap = desc_.mu_between(p.body_a, p.body_b) * k_n * p.depth_m;  // μ × the elastic normal force
+      const double pull = set_.stick_stiffness_ratio * k_n * u.norm();
+      if (pull > cap) {
+        const Pose X_WBb = ff::FrictionAnchors::pose(X_WB_, p.body_b);
+        an.s_B = X_WBb.inverse() * ff::Vec3(X_WBb * an.s_B + u * (1 - cap / pull));
+      }
+    });
   }
 
  public:
@@ -493,7 +492,6 @@ class SimbodyWorld final : public ff::World {
   mutable std::vector<ff::Vec3> F_W_, M_W_;  // per body: the contacts' force, and moment about its origin
   // Friction anchors of the samples in contact at the last step's end (update_anchors).
   ff::FrictionAnchors anchors_;
-  static constexpr int kAnchorIdleSteps = 20;
 
 };
 

@@ -183,10 +183,10 @@ TEST(EngineCoverage, EveryEngineBuiltLoadsAndHasItsPhysicsCases) {
   const std::vector<std::string> built = comma_list(FF_ENGINES_BUILT);
   ASSERT_FALSE(built.empty()) << "CMake passed no engine";
   const std::vector<std::string> params = test::engine_names();
+  std::string refused;
+  for (const PluginRefusal& r : Registry::global().refusals()) refused += "\n  " + r.path.string() + ": " + r.reason;
   for (const std::string& name : built) {
     SCOPED_TRACE(name);
-    std::string refused;
-    for (const PluginRefusal& r : Registry::global().refusals()) refused += "\n  " + r.path.string() + ": " + r.reason;
     EXPECT_NE(Registry::global().find(PluginKind::Engine, name), nullptr) << "engine plugin not loaded; refusals:" << refused;
     EXPECT_NE(std::find(params.begin(), params.end(), name), params.end());
     std::map<std::string, int> cases;  // per suite, this engine's cases

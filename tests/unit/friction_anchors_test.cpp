@@ -30,7 +30,7 @@ TEST(FrictionAnchors, StretchIsTheTangentialMoveSinceTheSampleStuck) {
   std::vector<Pose> X_WB{shifted(Vec3(0.01, 0, 0.005))};
   std::vector<ContactPoint> pts{point(0, -1, 7, Vec3(0.01, 0, 0)), point(0, -1, 9, Vec3(0.02, 0, 0))};
   FrictionAnchors anchors;
-  anchors.update(pts, X_WB, 20, keep);
+  anchors.update(pts, X_WB, keep);
   ASSERT_EQ(anchors.size(), 2u);
   X_WB[0].translation() += Vec3(3e-6, 0, -1e-6);
   for (std::size_t i = 0; i < 2; ++i) {
@@ -55,18 +55,20 @@ TEST(FrictionAnchors, SlideMovesOldAnchorsAndIdleOnesExpire) {
   std::vector<Pose> X_WB{Pose::Identity()};
   const std::vector<ContactPoint> both{point(0, -1, 1, Vec3(0, 0, 0)), point(0, -1, 2, Vec3(0.01, 0, 0))};
   FrictionAnchors anchors;
-  anchors.update(both, X_WB, 2, keep);
+  anchors.update(both, X_WB, keep, 2);
   X_WB[0] = shifted(Vec3(1e-5, 0, 0));
   // a slipping contact takes a fresh anchor where it is now: no stretch left
-  anchors.update(both, X_WB, 2, [](std::size_t i, FrictionAnchor& an, const FrictionAnchor& fresh) {
-    if (i == 0) an = fresh;
-  });
+  anchors.update(
+      both, X_WB, [](std::size_t i, FrictionAnchor& an, const FrictionAnchor& fresh) {
+        if (i == 0) an = fresh;
+      },
+      2);
   EXPECT_NEAR(FrictionAnchors::stretch(both[0], *anchors.find(both, 0), X_WB).norm(), 0, 1e-15);
   EXPECT_NEAR(FrictionAnchors::stretch(both[1], *anchors.find(both, 1), X_WB).x(), 1e-5, 1e-15);
   // sample 2 leaves contact: kept for two updates, gone at the third
   const std::vector<ContactPoint> one{both[0]};
   for (int k = 1; k <= 3; ++k) {
-    anchors.update(one, X_WB, 2, keep);
+    anchors.update(one, X_WB, keep, 2);
     const std::vector<ContactPoint> back{both[1]};
     EXPECT_EQ(anchors.find(back, 0) != nullptr, k <= 2) << "after " << k << " updates out of contact";
   }

@@ -28,6 +28,10 @@ struct FrictionAnchor {
 
 class FrictionAnchors {
  public:
+  /// How many updates an anchor outlives its sample's contact: a resting part chatters on its
+  /// contacts by a micrometre and comes back where it was within a few steps.
+  static constexpr int kIdleSteps = 20;
+
   static unsigned long long key(const ContactPoint& p) {
     return static_cast<unsigned long long>(p.feature) ^ (static_cast<unsigned long long>(p.body_a + 1) << 40) ^
            (static_cast<unsigned long long>(p.body_b + 1) << 52);
@@ -56,7 +60,7 @@ class FrictionAnchors {
   /// slipped: towards or onto `fresh`). Anchors of samples no longer in contact are kept for
   /// `idle_steps` updates.
   template <class Slide>
-  void update(const std::vector<ContactPoint>& points, const std::vector<Pose>& X_WB, int idle_steps, Slide slide) {
+  void update(const std::vector<ContactPoint>& points, const std::vector<Pose>& X_WB, Slide slide, int idle_steps = kIdleSteps) {
     next_.clear();
     used_.assign(anchors_.size(), 0);
     for (std::size_t i = 0; i < points.size(); ++i) {
