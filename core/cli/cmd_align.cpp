@@ -17,23 +17,12 @@
 #include "session.hpp"
 #include "svg_plot.hpp"
 #include "align_experiment.hpp"
+#include "alignment_readings.hpp"
 #include "html_report.hpp"
 #include "replays.hpp"
 
 namespace ff::cli {
 namespace {
-
-struct Rates {
-  int n = 0, s = 0, m = 0, f = 0;
-  void add(Outcome o) {
-    ++n;
-    (o == Outcome::Success ? s : o == Outcome::Misaligned ? m : f)++;
-  }
-  nlohmann::json json() const {
-    auto pct = [&](int k) { return n ? 100.0 * k / n : 0.0; };
-    return {{"grasps", n}, {"success_pct", pct(s)}, {"misaligned_pct", pct(m)}, {"failure_pct", pct(f)}};
-  }
-};
 
 std::string unit_of(const std::string& axis) { return axis.size() == 3 ? "deg" : "mm"; }
 
@@ -71,47 +60,109 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
   const auto records = session.simulator->run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
   progress.finish();
 
-  // grasps.csv, and the rates per axis, per group and in total
+  // grasps.csv, and the rates per axis, per group and in total, under each reading: strict, the
+  // scenario's free axes, the public code's weights (alignment_criterion.hpp)
+  const AlignmentSpec& A = session.scenario.alignment;
+  const std::vector<AlignmentReading> readings = A.readings();
+  const AlignmentReading criterion = A.criterion();
+  const std::optional<Pose> expected = session.simulator->expected_pose();
+  const auto by_reading = outcomes_by_reading(records, expected, readings);
+  const std::size_t R = readings.size();
   std::ostringstream csv;
-  csv << "axis,offset,unit,outcome,reason,pose_error_mm,pose_error_deg\n";
-  std::map<std::string, Rates> per_axis;
-  Rates position, angle, total;
+  csv << "axis,offset,unit,outcome,reason,pose_error_mm,pose_error_deg";
+  for (const AlignmentReading& rd : readings) csv << ",outcome_" << rd.name;
+  for (const char* a : kTcpAxes) csv << ",error_" << a << (std::string(a).size() == 3 ? "_deg" : "_mm");
+  csv << '\n';
+  struct Group {
+    Rates scenario;
+    std::vector<Rates> reading;
+    BeyondByAxis beyond;
+  };
+  auto blank = [&] { return Group{{}, std::vector<Rates>(R), {}}; };
+  std::map<std::string, Group> per_axis;
+  Group position = blank(), angle = blank(), total = blank();
   for (std::size_t i = 0; i < records.size(); ++i) {
     const GraspRecord& r = records[i];
     std::string reason = r.outcome == Outcome::Failure ? r.reason_class() : "";
     char line[256];
-    std::snprintf(line, sizeof line, "%s,%.6g,%s,%s,%s,%.6g,%.6g\n", samples[i].axis.c_str(), samples[i].offset,
+    std::snprintf(line, sizeof line, "%s,%.6g,%s,%s,%s,%.6g,%.6g", samples[i].axis.c_str(), samples[i].offset,
                   unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
     csv << line;
-    per_axis[samples[i].axis].add(r.outcome);
-    (samples[i].axis.size() == 3 ? angle : position).add(r.outcome);
-    total.add(r.outcome);
+    for (std::size_t k = 0; k < R; ++k) csv << ',' << to_string(by_reading[k][i]);
+    const std::array<double, 6> e = r.held() && expected ? axis_errors(*expected, r.X_TO_final) : std::array<double, 6>{};
+    for (double v : e) {
+      char b[32];
+      std::snprintf(b, sizeof b, ",%.6g", v);
+      csv << b;
+    }
+    csv << '\n';
+    if (!per_axis.count(samples[i].axis)) per_axis[samples[i].axis] = blank();
+    for (Group* g : {&per_axis[samples[i].axis], samples[i].axis.size() == 3 ? &angle : &position, &total}) {
+      g->scenario.add(r.outcome);
+      for (std::size_t k = 0; k < R; ++k) g->reading[k].add(by_reading[k][i]);
+      g->beyond.add(r, expected, criterion);
+    }
   }
+  auto group_json = [&](const Group& g) {
+    nlohmann::json j = g.scenario.json();
+    for (std::size_t k = 0; k < R; ++k) j["readings"][readings[k].name] = g.reading[k].json();
+    j["beyond_threshold_by_tcp_axis"] = g.beyond.json();
+    return j;
+  };
   nlohmann::json axes_json = nlohmann::json::object();
-  for (const auto& [a, r] : per_axis) axes_json[a] = r.json();
+  for (const auto& [a, g] : per_axis) axes_json[a] = group_json(g);
+  nlohmann::json readings_json = nlohmann::json::array();
+  for (const AlignmentReading& rd : readings)
+    readings_json.push_back({{"name", rd.name}, {"label", reading_label(rd)}, {"free", rd.free.text()}, {"w_lin_per_mm", rd.w_lin},
+                             {"w_ang_per_deg", rd.w_ang}, {"epsilon", rd.epsilon}, {"inclusive", rd.inclusive}});
   nlohmann::json summary{{"scenario", session.scenario.name},
                          {"fingers", {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}}},
                          {"engine", session.engine_name},
                          {"every", every},
                          {"grasps", records.size()},
                          {"nominal", to_string(session.simulator->nominal_record().outcome)},
+                         {"alignment", {{"free", A.free.text()}, {"weights", A.weights}, {"readings", readings_json}}},
                          {"per_axis", axes_json},
-                         {"position_offsets", position.json()},
-                         {"angle_offsets", angle.json()},
-                         {"total", total.json()}};
+                         {"position_offsets", group_json(position)},
+                         {"angle_offsets", group_json(angle)},
+                         {"total", group_json(total)}};
+  // table.md: outcome rates under each reading, then where the misalignment comes from
   std::ostringstream table;
-  table << "| " << session.scenario.name << " (" << session.model->fingers.method << ", " << session.engine_name
-        << ") | grasps | success % | misaligned % | failure % |\n|---|---|---|---|---|\n";
-  auto row = [&](const std::string& name, const Rates& r) {
-    char b[200];
-    std::snprintf(b, sizeof b, "| %s | %d | %.1f | %.1f | %.1f |\n", name.c_str(), r.n, r.n ? 100.0 * r.s / r.n : 0.0,
-                  r.n ? 100.0 * r.m / r.n : 0.0, r.n ? 100.0 * r.f / r.n : 0.0);
+  table << "| " << session.scenario.name << " (" << session.model->fingers.method << ", " << session.engine_name << ") | grasps";
+  for (const AlignmentReading& rd : readings) table << " | " << reading_label(rd) << ": S / M %";
+  table << " | failure % |\n|---|---";
+  for (std::size_t k = 0; k < R; ++k) table << "|---";
+  table << "|---|\n";
+  auto row = [&](const std::string& name, const Group& g) {
+    table << "| " << name << " | " << g.scenario.n;
+    for (const Rates& r : g.reading) {
+      char b[64];
+      std::snprintf(b, sizeof b, " | %.1f / %.1f", r.pct(r.s), r.pct(r.m));
+      table << b;
+    }
+    char b[64];
+    std::snprintf(b, sizeof b, " | %.1f |\n", g.scenario.pct(g.scenario.f));
     table << b;
   };
-  for (const auto& [a, r] : per_axis) row(a + " (" + unit_of(a) + ")", r);
+  for (const auto& [a, g] : per_axis) row(a + " (" + unit_of(a) + ")", g);
   row("position offsets", position);
   row("angle offsets", angle);
   row("total", total);
+  table << "\nOutcome (S, Eq. 2 of the scenario): " << reading_label(criterion)
+        << ". Held grasps whose error along or about one TCP axis alone is beyond the threshold, %:\n\n| sweep | held";
+  for (const char* a : kTcpAxes) table << " | " << a;
+  table << " |\n|---|---|---|---|---|---|---|---|\n";
+  auto beyond_row = [&](const std::string& name, const BeyondByAxis& b) {
+    table << "| " << name << " | " << b.held;
+    for (int k = 0; k < 6; ++k) {
+      char c[32];
+      std::snprintf(c, sizeof c, " | %.1f", b.held ? 100.0 * b.beyond[k] / b.held : 0.0);
+      table << c;
+    }
+    table << " |\n";
+  };
+  for (const auto& [a, g] : per_axis) beyond_row(a, g.beyond);
+  beyond_row("total", total.beyond);
 
   // Figures 7/10: rates against offset, a centred moving window of ±5 samples
   std::vector<Panel> panels;
@@ -121,13 +172,19 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
       if (samples[i].axis == sw.axis) idx.push_back(i);
     Panel p{sw.axis, "offset (" + unit_of(sw.axis) + ")", "% of grasps", 0, 100,
             {{"success", "#2a9d3f", {}, {}}, {"misaligned", "#e9a21b", {}, {}}, {"failure", "#c0392b", {}, {}}}};
+    // the strict success beside the scenario's when its free axes make them differ
+    if (A.free.any()) p.series.push_back({"success, strict", "#7fc99a", {}, {}});
     for (std::size_t k = 0; k < idx.size(); ++k) {
-      Rates w;
-      for (std::size_t q = (k >= 5 ? k - 5 : 0); q <= std::min(idx.size() - 1, k + 5); ++q) w.add(records[idx[q]].outcome);
+      Rates w, strict;
+      for (std::size_t q = (k >= 5 ? k - 5 : 0); q <= std::min(idx.size() - 1, k + 5); ++q) {
+        w.add(records[idx[q]].outcome);
+        strict.add(by_reading[0][idx[q]]);
+      }
       for (auto& s : p.series) s.x.push_back(samples[idx[k]].offset);
-      p.series[0].y.push_back(100.0 * w.s / w.n);
-      p.series[1].y.push_back(100.0 * w.m / w.n);
-      p.series[2].y.push_back(100.0 * w.f / w.n);
+      p.series[0].y.push_back(w.pct(w.s));
+      p.series[1].y.push_back(w.pct(w.m));
+      p.series[2].y.push_back(w.pct(w.f));
+      if (A.free.any()) p.series[3].y.push_back(strict.pct(strict.s));
     }
     panels.push_back(p);
   }

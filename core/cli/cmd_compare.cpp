@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "alignment_readings.hpp"
 #include "common.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/evaluation.hpp"
@@ -73,10 +74,14 @@ Command add_compare_command(CLI::App& app) {
             struct PerEngine {
               std::string name, contact_handling;
               std::vector<GraspRecord> records;
+              std::vector<std::vector<Outcome>> by_reading;  // [reading][grasp], alignment_readings.hpp
               double wall_s = 0;
               std::vector<PhysicsCheck> checks;
             };
             std::vector<PerEngine> runs;
+            // every engine judged by each reading (strict, the scenario's free axes, code weights)
+            // against its own nominal grasp
+            const std::vector<AlignmentReading> readings = s.alignment.readings();
             for (const std::string& name : names) {
               auto engine = Registry::global().create<Engine>(PluginKind::Engine, name);
               // Settings belong to the engine that the scenario configures; others run with defaults.
@@ -91,6 +96,7 @@ Command add_compare_command(CLI::App& app) {
               r.records = sim.run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
               r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
               progress.finish();
+              r.by_reading = outcomes_by_reading(r.records, sim.expected_pose(), readings);
               r.checks = analytic_checks(*engine, settings, Registry::global().require(PluginKind::Engine, name).has("stiction"));
               runs.push_back(std::move(r));
             }
@@ -119,12 +125,34 @@ Command add_compare_command(CLI::App& app) {
                                     {"by_reason", c.by_reason},
                                     {"ms_per_grasp", 1e3 * r.wall_s / static_cast<double>(grasps.size())},
                                     {"physics_checks", checks}};
+              for (std::size_t k = 0; k < readings.size(); ++k) {
+                Rates rt;
+                for (Outcome o : r.by_reading[k]) rt.add(o);
+                per_engine[r.name]["readings"][readings[k].name] = rt.json();
+              }
               char row[300];
               std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", r.name.c_str(), r.contact_handling.c_str(),
                             100.0 * c.success / c.total, 100.0 * c.misaligned / c.total, 100.0 * c.failure / c.total,
                             1e3 * r.wall_s / static_cast<double>(grasps.size()));
               md << row;
             }
+            md << "\nOutcome: " << reading_label(s.alignment.criterion()) << ". Success % under each alignment reading:\n\n| engine";
+            for (const AlignmentReading& rd : readings) md << " | " << reading_label(rd);
+            md << " |\n|---";
+            for (std::size_t k = 0; k < readings.size(); ++k) md << "|---";
+            md << "|\n";
+            for (const PerEngine& r : runs) {
+              md << "| " << r.name;
+              for (const auto& outcomes : r.by_reading) {
+                Rates rt;
+                for (Outcome o : outcomes) rt.add(o);
+                char b[32];
+                std::snprintf(b, sizeof b, " | %.1f", rt.pct(rt.s));
+                md << b;
+              }
+              md << " |\n";
+            }
+            md << "\n";
             j["engines"] = per_engine;
             md << "\n## Analytic checks\n\n| engine | check | measured | expected | tolerance | |\n|---|---|---|---|---|---|\n";
             for (const PerEngine& r : runs)
@@ -155,8 +183,20 @@ Command add_compare_command(CLI::App& app) {
                 for (int x = 0; x < 3; ++x)
                   for (int y = 0; y < 3; ++y) conf[kOutcomes[x]][kOutcomes[y]] = confusion[x][y];
                 const double same_pct = 100.0 * same / static_cast<double>(grasps.size());
+                nlohmann::json same_by_reading = nlohmann::json::object();
+                std::string same_text;
+                for (std::size_t k = 0; k < readings.size(); ++k) {
+                  int n = 0;
+                  for (std::size_t i = 0; i < grasps.size(); ++i) n += runs[a].by_reading[k][i] == runs[b].by_reading[k][i];
+                  const double pct = 100.0 * n / static_cast<double>(grasps.size());
+                  same_by_reading[readings[k].name] = pct;
+                  char t[160];
+                  std::snprintf(t, sizeof t, "%s%s %.1f %%", same_text.empty() ? "" : ", ", reading_label(readings[k]).c_str(), pct);
+                  same_text += t;
+                }
                 pairs.push_back({{"engines", {runs[a].name, runs[b].name}},
                                  {"same_outcome_pct", same_pct},
+                                 {"same_outcome_pct_by_reading", same_by_reading},
                                  {"confusion", conf},
                                  {"both_held", dmm.size()},
                                  {"pose_difference_mm", {{"median", quantile(dmm, 0.5)}, {"p95", quantile(dmm, 0.95)}}},
@@ -172,6 +212,7 @@ Command add_compare_command(CLI::App& app) {
                 md << head;
                 for (int x = 0; x < 3; ++x)
                   md << "| " << kOutcomes[x] << " | " << confusion[x][0] << " | " << confusion[x][1] << " | " << confusion[x][2] << " |\n";
+                md << "\nSame outcome under each alignment reading: " << same_text << ".\n";
               }
             j["pairs"] = pairs;
             const std::filesystem::path dir = *out;

@@ -37,6 +37,7 @@ nlohmann::json options_json(const DesignOptions& o) {
           {"params", o.session.params},
           {"engine", o.session.engine},
           {"engine_set", o.session.engine_set},
+          {"alignment_weights", o.session.alignment_weights},
           {"seed", o.session.seed},
           {"optimizer", o.optimizer},
           {"algorithm", o.algorithm},
@@ -54,6 +55,7 @@ DesignOptions options_from(const nlohmann::json& j, const DesignOptions& cli) {
   o.session.params = j.at("params").get<std::vector<std::string>>();
   o.session.engine = j.at("engine").get<std::string>();
   o.session.engine_set = j.at("engine_set").get<std::vector<std::string>>();
+  o.session.alignment_weights = j.value("alignment_weights", std::string());  // absent in runs before it existed
   o.session.seed = j.at("seed").get<long>();
   o.session.threads = cli.session.threads;  // the only option a resume may change: results do not depend on it
   o.optimizer = j.at("optimizer").get<std::string>();
@@ -210,6 +212,7 @@ Command add_design_command(CLI::App& app) {
   add_finger_options(*sub, o->session);
   sub->add_option("--engine", o->session.engine, "Physics engine plugin (default: the scenario's)");
   sub->add_option("--engine-set", o->session.engine_set, "Engine setting key=value (repeatable)");
+  add_alignment_weights_option(*sub, o->session);
   sub->add_option("--threads", o->session.threads, "Threads for grasp batches (default: all cores)")->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", o->session.seed, "Random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
   sub->add_option("--optimizer", o->optimizer, "Optimizer plugin (default: the scenario's optimizer.name)");

@@ -337,6 +337,7 @@ void add_sweep_replay(const fs::path& dir, const std::string& term) {
   o.scenario = so.at("scenario").get<std::string>();
   o.engine = so.at("engine").get<std::string>();
   o.engine_set = so.at("engine_set").get<std::vector<std::string>>();
+  o.alignment_weights = so.value("alignment_weights", std::string());
   o.seed = so.at("seed").get<long>();
   o.method = so.at("method").get<std::string>();
   o.params = so.at("params").get<std::vector<std::string>>();
@@ -410,6 +411,7 @@ void write_report_sources(const fs::path& dir, const std::string& kind, const Se
                       {{"scenario", fs::absolute(options.scenario).string()},
                        {"engine", options.engine},
                        {"engine_set", options.engine_set},
+                       {"alignment_weights", options.alignment_weights},
                        {"seed", static_cast<long>(session.seed)},
                        {"method", options.method},
                        {"params", options.params},

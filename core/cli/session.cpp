@@ -48,11 +48,20 @@ void add_session_options(CLI::App& sub, SessionOptions& o, bool fingers) {
   if (fingers) add_finger_options(sub, o);
   sub.add_option("--engine", o.engine, "Physics engine plugin (default: the scenario's engine.name)");
   sub.add_option("--engine-set", o.engine_set, "Engine setting key=value (repeatable), over the scenario's");
+  add_alignment_weights_option(sub, o);
   sub.add_option("--threads", o.threads, "Threads for grasp batches (default: all cores)")->check(CLI::NonNegativeNumber);
   sub.add_option("--seed", o.seed, "Random seed (default: the scenario's)")->check(CLI::NonNegativeNumber);
 }
 
+void add_alignment_weights_option(CLI::App& sub, SessionOptions& o) {
+  sub.add_option("--alignment-weights", o.alignment_weights,
+                 "Weights of the alignment test: paper (the scenario's w_lin, w_ang) or code (1/mm and 1/deg, the "
+                 "paper's group's public code); default: the scenario's alignment.weights")
+      ->check(CLI::IsMember({"paper", "code"}));
+}
+
 Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)), object(load_solid(scenario.object.mesh, "object")) {
+  if (!o.alignment_weights.empty()) scenario.alignment.weights = o.alignment_weights;
   engine_name = o.engine.empty() ? scenario.engine.name : o.engine;
   engine_settings = o.engine.empty() || o.engine == scenario.engine.name ? scenario.engine.settings
                                                                         : std::map<std::string, std::string>{};

@@ -227,6 +227,12 @@ std::optional<Pose> GraspSimulator::expected_pose() const {
   return expected_;
 }
 
+Outcome outcome_under(const GraspRecord& r, const std::optional<Pose>& X_TO_expected, const AlignmentReading& reading) {
+  if (!r.held()) return Outcome::Failure;
+  if (!X_TO_expected) return Outcome::Misaligned;
+  return reading.aligned(*X_TO_expected, r.X_TO_final) ? Outcome::Success : Outcome::Misaligned;
+}
+
 GraspRecord GraspSimulator::run(const Pose& X_OT, const FrameSink& sink) const {
   const std::optional<Pose> expected = expected_pose();
   return simulate(X_OT, expected, sink);
@@ -464,12 +470,12 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     // No expected pose: this is the nominal grasp itself (classified by nominal_record), or the
     // nominal grasp failed and no grasp can be called aligned.
     if (!expected) return finish(Outcome::Misaligned, nominal_once_done_ ? "no expected pose: the nominal grasp fails" : "");
-    const PoseDistance dist = pose_distance(*expected, rec.X_TO_final);
-    rec.error_mm = dist.linear_m * units::kMToMm;
-    rec.error_deg = dist.angular_rad * units::kRadToDeg;
-    const AlignmentSpec& A = s.alignment;
-    const bool aligned = std::max(rec.error_deg * A.w_ang, rec.error_mm * A.w_lin) < A.epsilon;
-    return finish(aligned ? Outcome::Success : Outcome::Misaligned, "");
+    // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
+    const AlignmentReading criterion = s.alignment.criterion();
+    const AlignmentError err = alignment_error(*expected, rec.X_TO_final, criterion.free);
+    rec.error_mm = err.mm;
+    rec.error_deg = err.deg;
+    return finish(criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, "");
   } catch (const Failure& f) {
     return finish(Outcome::Failure, f.reason);
   } catch (const InputError&) {

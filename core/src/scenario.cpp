@@ -113,6 +113,23 @@ PerturbationSpec read_perturbation(Fields f, PerturbationSpec d) {
 // Offset of the first byte that is not part of valid UTF-8 (or a NUL), or npos. urdfdom parses
 // with TinyXML 2.6, which reads past the end of its buffer on some invalid UTF-8 lead bytes
 // (found by tests/fuzz/run, fuzz_urdf): such files are refused before they reach it.
+// `alignment.free`: a list of TCP-frame axis names, each at most once.
+FreeAxes parse_free_axes(Fields& f, const std::string& key) {
+  const YAML::Node list = f.node(key);
+  const std::string allowed = "x y z thx thy thz";
+  if (!list.IsSequence()) f.fail(list, f.field(key), "a list of TCP-frame axes expected, e.g. [y, thy] (of " + allowed + ")");
+  FreeAxes free;
+  for (const YAML::Node& item : list) {
+    const int i = item.IsScalar() ? tcp_axis_index(item.Scalar()) : -1;
+    if (i < 0)
+      f.fail(item, f.field(key), "'" + (item.IsScalar() ? item.Scalar() : std::string("(not a name)")) +
+                                     "' is not a TCP-frame axis; one of " + allowed + " expected (docs/frames.md)");
+    if (free.axis[i]) f.fail(item, f.field(key), "'" + item.Scalar() + "' is listed twice");
+    free.axis[i] = true;
+  }
+  return free;
+}
+
 std::size_t invalid_utf8_at(const std::string& s) {
   std::size_t i = 0;
   while (i < s.size()) {
@@ -315,6 +332,10 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     s.alignment.w_lin = f.number_in("w_lin", 0, 1e6, 1.0);
     s.alignment.w_ang = f.number_in("w_ang", 0, 1e6, 0.25);
     s.alignment.epsilon = f.number_in("epsilon", 0, 1e6, 1.0, true);
+    s.alignment.weights = f.choice("weights", {"paper", "code"}, "paper");
+    if (s.alignment.weights == "code" && (f.has("w_lin") || f.has("w_ang")))
+      f.fail(f.node("weights"), f.field("weights"), "'code' sets w_lin and w_ang itself (1/mm, 1/deg); remove w_lin and w_ang or the weights key");
+    if (f.has("free")) s.alignment.free = parse_free_axes(f, "free");
     f.finish();
   } else {
     top.node("alignment", false);

@@ -39,7 +39,8 @@ fingers:
 # closing axis x_T = −x_O so that the left (round) finger is inside the U.
 grasp:
   nominal: {xyz_mm: [2.5, 15, 22], rpy_deg: [0, 180, 0]}
-alignment: {w_lin: 1, w_ang: 0.25, epsilon: 1}   # paper Eq. 2
+alignment:                        # paper Eq. 2; free axes: scenarios/README.md
+  {w_lin: 1, w_ang: 0.25, epsilon: 1, free: [z]}
 quality:
   weights: {S: 1, C: 0, R: 0, A: 1, W: 0.1, T: 0.01, V: 0.01}   # paper Eqs. 3-4
   evaluation: {grasps: 100, position_mm: 3, angle_deg: 8}

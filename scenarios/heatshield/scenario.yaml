@@ -40,7 +40,8 @@ fingers:
 # (z_T = −y_O), closing across the part (x_T = x_O).
 grasp:
   nominal: {xyz_mm: [15, 22, 50], rpy_deg: [90, 0, 0]}
-alignment: {w_lin: 1, w_ang: 0.25, epsilon: 1}
+alignment:                        # paper Eq. 2; free axes: scenarios/README.md
+  {w_lin: 1, w_ang: 0.25, epsilon: 1, free: [y, z]}
 quality:
   weights: {S: 1, C: 0, R: 0, A: 1, W: 0.1, T: 0.01, V: 0.01}   # paper Eqs. 5-6
   evaluation: {grasps: 100, position_mm: 3, angle_deg: 8}

@@ -327,6 +327,19 @@ void check_align(const std::string& scenario, const std::string& extra, int expe
     EXPECT_TRUE(std::filesystem::exists(a / "alignment.png"));
   }
   EXPECT_NE(read(a / "table.md").find("| total |"), std::string::npos);
+  // the readings (alignment_criterion.hpp): strict and code always, the free axes when the
+  // scenario has some; the outcome is the free-axes reading's, which is never below strict
+  const std::string free = j["alignment"]["free"];
+  for (const auto& [axis, rates] : j["per_axis"].items()) {
+    const auto& rd = rates["readings"];
+    ASSERT_TRUE(rd.contains("strict") && rd.contains("code")) << axis;
+    EXPECT_EQ(rd.contains("free"), free != "none") << axis;
+    const auto& scenario_reading = free != "none" ? rd["free"] : rd["strict"];
+    EXPECT_EQ(scenario_reading["success_pct"], rates["success_pct"]) << axis;
+    EXPECT_GE(scenario_reading["success_pct"].get<double>(), rd["strict"]["success_pct"].get<double>()) << axis;
+    for (const char* k : {"strict", "code"}) EXPECT_EQ(rd[k]["failure_pct"], rates["failure_pct"]) << axis << ' ' << k;
+  }
+  if (free != "none") EXPECT_NE(read(a / "table.md").find("free axes (" + free + "): S / M %"), std::string::npos);
 }
 }  // namespace
 
@@ -432,11 +445,19 @@ TEST(Cli, CompareWritesPairwiseAgreementAndPoseDifferences) {
   EXPECT_EQ(j["grasps"], 10);
   ASSERT_EQ(j["pairs"].size(), 1u);
   const auto& p = j["pairs"][0];
-  EXPECT_GE(p["same_outcome_pct"].get<double>(), 0.0);
-  int total = 0;
+  int total = 0, same = 0;
   for (const auto& [a, row] : p["confusion"].items())
-    for (const auto& [b, n] : row.items()) total += n.get<int>();
+    for (const auto& [b, n] : row.items()) {
+      total += n.get<int>();
+      if (a == b) same += n.get<int>();
+    }
   EXPECT_EQ(total, 10);
+  EXPECT_DOUBLE_EQ(p["same_outcome_pct"].get<double>(), 10.0 * same);  // the confusion table's diagonal
+  // the cube has no free axes: its outcome is the strict reading's
+  EXPECT_DOUBLE_EQ(p["same_outcome_pct_by_reading"]["strict"].get<double>(), p["same_outcome_pct"].get<double>());
+  EXPECT_TRUE(p["same_outcome_pct_by_reading"].contains("code"));
+  for (const char* e : {"ode", "bullet"})
+    EXPECT_DOUBLE_EQ(j["engines"][e]["readings"]["strict"]["success_pct"].get<double>(), j["engines"][e]["success_pct"].get<double>());
   EXPECT_TRUE(p["pose_difference_mm"].contains("p95"));
   for (const char* e : {"ode", "bullet"}) {
     for (const auto& c : j["engines"][e]["physics_checks"]) EXPECT_TRUE(c["pass"].get<bool>()) << e << ' ' << c.dump();

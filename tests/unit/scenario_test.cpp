@@ -233,3 +233,43 @@ TEST(Scenario, UrdfWithInvalidUtf8IsRefused) {
     EXPECT_NE(std::string(e.what()).find("not valid UTF-8"), std::string::npos) << e.what();
   }
 }
+
+namespace {
+// The cube scenario with an alignment section added after its name line.
+std::string with_alignment(const std::string& section) {
+  std::string text = read(test::scenario("cube"));
+  const auto at = text.find("name: cube\n");
+  text.insert(at + std::string("name: cube\n").size(), "alignment: " + section + "\n");
+  return text;
+}
+}  // namespace
+
+TEST(Scenario, AlignmentFreeAxesAndWeights) {
+  Scenario s = parse_scenario(with_alignment("{free: [y, thy], weights: code}"), test::scenario("cube"));
+  EXPECT_EQ(s.alignment.free.text(), "y thy");
+  EXPECT_EQ(s.alignment.weights, "code");
+  EXPECT_DOUBLE_EQ(s.alignment.criterion().w_ang, 1.0);
+  s = load_scenario(test::scenario("cube"));
+  EXPECT_FALSE(s.alignment.free.any());  // default: the strict test
+  EXPECT_EQ(s.alignment.weights, "paper");
+  // the paper's scenarios declare theirs (scenarios/README.md says why)
+  EXPECT_EQ(load_scenario(test::scenario("bracket")).alignment.free.text(), "z");
+  EXPECT_EQ(load_scenario(test::scenario("heatshield")).alignment.free.text(), "y z");
+}
+
+TEST(Scenario, AlignmentFreeAxesMistakes) {
+  const auto file = test::scenario("cube");
+  auto refused = [&](const std::string& section, const std::vector<std::string>& needles) {
+    try {
+      parse_scenario(with_alignment(section), file);
+      ADD_FAILURE() << "accepted: " << section;
+    } catch (const InputError& e) {
+      for (const auto& n : needles) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what() << "\nmissing: " << n;
+    }
+  };
+  refused("{free: [y, q]}", {"scenario.yaml:3:23", "alignment.free", "'q' is not a TCP-frame axis", "x y z thx thy thz"});
+  refused("{free: [z, z]}", {"alignment.free", "'z' is listed twice"});
+  refused("{free: z}", {"alignment.free", "a list of TCP-frame axes"});
+  refused("{weights: code, w_ang: 1}", {"alignment.weights", "remove w_lin and w_ang"});
+  refused("{weights: paperish}", {"alignment.weights"});
+}

@@ -39,7 +39,7 @@ struct GraspRecord {
   Pose X_OT_grasp = Pose::Identity();  ///< the grasp that was simulated
   Pose X_TO_final = Pose::Identity();  ///< object in the TCP frame after the hold
   Pose X_WO_final = Pose::Identity();  ///< object in the world after the hold (frame of contacts_at_hold)
-  double error_mm = 0, error_deg = 0;  ///< against the expected pose (held grasps)
+  double error_mm = 0, error_deg = 0;  ///< against the expected pose (held grasps), the scenario's free axes ignored
   double slip_m = 0;  ///< how far the object's point at the TCP moved in the TCP frame, rest → end of hold
   std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the hold's last step in which both fingers touched (within its last 20 ms; else of its last step)
   double sim_time_s = 0, wall_ms = 0;
@@ -47,6 +47,11 @@ struct GraspRecord {
   bool held() const { return outcome != Outcome::Failure; }
   std::string reason_class() const { return reason.substr(0, reason.find(':')); }
 };
+
+/// The outcome of a simulated grasp under an alignment reading (alignment_criterion.hpp): a
+/// failure stays one; a held grasp is judged from its final pose against the expected one (none:
+/// the nominal grasp failed, so misaligned).
+Outcome outcome_under(const GraspRecord& r, const std::optional<Pose>& X_TO_expected, const AlignmentReading& reading);
 
 /// One frame of a recorded trajectory (for --record).
 struct TrajectoryFrame {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/alignment_criterion.hpp"
 #include "fingerforge/pose.hpp"
 #include "fingerforge/solid_field.hpp"
 
@@ -108,11 +109,6 @@ struct ProtocolSpec {
   double drop_distance_m = 0.01;  ///< the grasped point slipping more than this in the TCP frame: dropped
 };
 
-struct AlignmentSpec {
-  double w_lin = 1.0;    ///< per mm
-  double w_ang = 0.25;   ///< per degree
-  double epsilon = 1.0;
-};
 
 struct PerturbationSpec {
   int grasps = 100;

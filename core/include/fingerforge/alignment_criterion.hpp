@@ -1,0 +1,84 @@
+// What "aligned" means: the paper's Eq. 2 with the task's free axes.
+//
+// A held grasp is aligned when the object's pose in the TCP frame after the hold is close to the
+// nominal grasp's: max(d_ang · w_ang, d_lin · w_lin) < ε (paper Eq. 2, d_lin in mm, d_ang in
+// degrees). Some directions no parallel gripper can correct, or the task does not care about
+// (a sheet part may sit anywhere along a slot that runs across it): the scenario lists them as
+// free TCP-frame axes (`alignment.free`), and the test then ignores them:
+//
+// - translation along a free axis: d_lin is the distance of the object's origin from the line
+//   (or plane) through its expected position along the free axes;
+// - one free rotation axis a: d_ang is the angle between the object's a-axis and a (the swing
+//   of the rotation, its twist about a ignored);
+// - two free rotation axes: d_ang is the rotation about the third axis alone (the twist about it);
+// - all three free: d_ang = 0.
+//
+// Every alignment report gives several readings side by side (AlignmentReading): strict (all six
+// axes, the scenario's weights), the scenario's free axes, and the weights of the paper's group's
+// public code (1/° and 1/mm, ≤ ε), so a rate can be read against either.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "fingerforge/pose.hpp"
+
+namespace ff {
+
+/// TCP-frame axes: translation along x, y, z, rotation about x, y, z (docs/frames.md).
+inline constexpr std::array<const char*, 6> kTcpAxes = {"x", "y", "z", "thx", "thy", "thz"};
+/// Index of an axis name in kTcpAxes, or -1.
+int tcp_axis_index(const std::string& name);
+
+/// The TCP-frame axes an alignment test ignores.
+struct FreeAxes {
+  std::array<bool, 6> axis{};  ///< by kTcpAxes index
+  bool any() const;
+  /// "y thy", or "none".
+  std::string text() const;
+  bool operator==(const FreeAxes& o) const { return axis == o.axis; }
+};
+
+struct AlignmentError {
+  double mm = 0;   ///< d_lin
+  double deg = 0;  ///< d_ang
+};
+
+/// The error of a final object pose against the expected one, both in the TCP frame, with the
+/// free axes ignored (rules above).
+AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free);
+
+/// Per TCP axis: |Δp| along x, y, z (mm) and the rotation about x, y, z (deg, the twist of the
+/// rotation about that axis) of the final pose against the expected one.
+std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_final);
+
+/// One way of deciding "aligned".
+struct AlignmentReading {
+  std::string name;  ///< "strict", "free", "code", or "scenario"
+  FreeAxes free;
+  double w_lin = 1.0;   ///< per mm
+  double w_ang = 0.25;  ///< per degree
+  double epsilon = 1.0;
+  bool inclusive = false;  ///< ≤ ε (the public code) instead of < ε (the paper)
+  bool aligned(const AlignmentError& e) const;
+  bool aligned(const Pose& X_TO_expected, const Pose& X_TO_final) const {
+    return aligned(alignment_error(X_TO_expected, X_TO_final, free));
+  }
+};
+
+/// The scenario's alignment test (paper Eq. 2; alignment_criterion.hpp).
+struct AlignmentSpec {
+  double w_lin = 1.0;    ///< per mm
+  double w_ang = 0.25;   ///< per degree
+  double epsilon = 1.0;
+  FreeAxes free;         ///< TCP-frame axes the test ignores (`alignment.free`; default none)
+  /// "paper": w_lin, w_ang as given, < ε; "code": the public code's 1/mm and 1/°, ≤ ε.
+  std::string weights = "paper";
+  /// The reading that decides a grasp's outcome: the free axes with these weights.
+  AlignmentReading criterion() const;
+  /// The readings every alignment report shows: "strict" (no free axes), "free" (the scenario's
+  /// free axes; only when it has some), "code" (the free axes, 1/mm and 1/°, ≤ ε).
+  std::vector<AlignmentReading> readings() const;
+};
+
+}  // namespace ff
