@@ -41,7 +41,7 @@ fingers:
 grasp:
   nominal: {xyz_mm: [15, 22, 50], rpy_deg: [90, 0, 0]}
 alignment:                        # paper Eq. 2; free axes: scenarios/README.md
-  {w_lin: 1, w_ang: 0.25, epsilon: 1, free: [y, z]}
+  {w_lin: 1, w_ang: 0.25, epsilon: 1, free: [y]}
 quality:
   weights: {S: 1, C: 0, R: 0, A: 1, W: 0.1, T: 0.01, V: 0.01}   # paper Eqs. 5-6
   evaluation: {grasps: 100, position_mm: 3, angle_deg: 8}

@@ -254,7 +254,7 @@ TEST(Scenario, AlignmentFreeAxesAndWeights) {
   EXPECT_EQ(s.alignment.weights, "paper");
   // the paper's scenarios declare theirs (scenarios/README.md says why)
   EXPECT_EQ(load_scenario(test::scenario("bracket")).alignment.free.text(), "z");
-  EXPECT_EQ(load_scenario(test::scenario("heatshield")).alignment.free.text(), "y z");
+  EXPECT_EQ(load_scenario(test::scenario("heatshield")).alignment.free.text(), "y");
 }
 
 TEST(Scenario, AlignmentFreeAxesMistakes) {
