@@ -30,7 +30,7 @@ std::vector<std::vector<Outcome>> outcomes_by_reading(const std::vector<GraspRec
 void BeyondByAxis::add(const GraspRecord& r, const std::optional<Pose>& X_TO_expected, const AlignmentReading& criterion) {
   if (!r.held() || !X_TO_expected) return;
   ++held;
-  const std::array<double, 6> e = axis_errors(*X_TO_expected, r.X_TO_final);
+  const std::array<double, 6> e = axis_errors(*X_TO_expected, r.X_TO_final, criterion.p_OR);
   for (int i = 0; i < 6; ++i) {
     const double weighted = e[i] * (i < 3 ? criterion.w_lin : criterion.w_ang);
     if (criterion.inclusive ? weighted > criterion.epsilon : weighted >= criterion.epsilon) ++beyond[i];

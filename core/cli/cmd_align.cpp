@@ -89,7 +89,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
                   unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
     csv << line;
     for (std::size_t k = 0; k < R; ++k) csv << ',' << to_string(by_reading[k][i]);
-    const std::array<double, 6> e = r.held() && expected ? axis_errors(*expected, r.X_TO_final) : std::array<double, 6>{};
+    const std::array<double, 6> e = r.held() && expected ? axis_errors(*expected, r.X_TO_final, A.p_OR) : std::array<double, 6>{};
     for (double v : e) {
       char b[32];
       std::snprintf(b, sizeof b, ",%.6g", v);
@@ -121,7 +121,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
                          {"every", every},
                          {"grasps", records.size()},
                          {"nominal", to_string(session.simulator->nominal_record().outcome)},
-                         {"alignment", {{"free", A.free.text()}, {"weights", A.weights}, {"readings", readings_json}}},
+                         {"alignment", {{"free", A.free.text()}, {"weights", A.weights}, {"reference", A.reference}, {"readings", readings_json}}},
                          {"per_axis", axes_json},
                          {"position_offsets", group_json(position)},
                          {"angle_offsets", group_json(angle)},

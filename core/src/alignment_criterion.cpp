@@ -39,9 +39,9 @@ std::string FreeAxes::text() const {
   return t.empty() ? "none" : t;
 }
 
-AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free) {
+AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free, const Vec3& p_OR) {
   AlignmentError e;
-  Vec3 dp_T = X_TO_final.translation() - X_TO_expected.translation();
+  Vec3 dp_T = X_TO_final * p_OR - X_TO_expected * p_OR;
   for (int i = 0; i < 3; ++i)
     if (free.axis[i]) dp_T[i] = 0;
   e.mm = dp_T.norm() * units::kMToMm;
@@ -70,9 +70,9 @@ AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final
   return e;
 }
 
-std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_final) {
+std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_final, const Vec3& p_OR) {
   std::array<double, 6> e{};
-  const Vec3 dp_T = X_TO_final.translation() - X_TO_expected.translation();
+  const Vec3 dp_T = X_TO_final * p_OR - X_TO_expected * p_OR;
   const Eigen::Quaterniond q = tcp_rotation(X_TO_expected, X_TO_final);
   for (int i = 0; i < 3; ++i) {
     e[i] = std::abs(dp_T[i]) * units::kMToMm;
@@ -87,15 +87,15 @@ bool AlignmentReading::aligned(const AlignmentError& e) const {
 }
 
 AlignmentReading AlignmentSpec::criterion() const {
-  if (weights == "code") return {"scenario", free, 1.0, 1.0, epsilon, true};
-  return {"scenario", free, w_lin, w_ang, epsilon, false};
+  if (weights == "code") return {"scenario", free, 1.0, 1.0, epsilon, true, p_OR};
+  return {"scenario", free, w_lin, w_ang, epsilon, false, p_OR};
 }
 
 std::vector<AlignmentReading> AlignmentSpec::readings() const {
   const AlignmentReading c = criterion();
-  std::vector<AlignmentReading> r{{"strict", FreeAxes{}, c.w_lin, c.w_ang, epsilon, c.inclusive}};
-  if (free.any()) r.push_back({"free", free, c.w_lin, c.w_ang, epsilon, c.inclusive});
-  r.push_back({"code", free, 1.0, 1.0, epsilon, true});
+  std::vector<AlignmentReading> r{{"strict", FreeAxes{}, c.w_lin, c.w_ang, epsilon, c.inclusive, p_OR}};
+  if (free.any()) r.push_back({"free", free, c.w_lin, c.w_ang, epsilon, c.inclusive, p_OR});
+  r.push_back({"code", free, 1.0, 1.0, epsilon, true, p_OR});
   return r;
 }
 

@@ -472,7 +472,7 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
     if (!expected) return finish(Outcome::Misaligned, nominal_once_done_ ? "no expected pose: the nominal grasp fails" : "");
     // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
     const AlignmentReading criterion = s.alignment.criterion();
-    const AlignmentError err = alignment_error(*expected, rec.X_TO_final, criterion.free);
+    const AlignmentError err = criterion.error(*expected, rec.X_TO_final);
     rec.error_mm = err.mm;
     rec.error_deg = err.deg;
     return finish(criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, "");

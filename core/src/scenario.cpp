@@ -336,10 +336,13 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
     if (s.alignment.weights == "code" && (f.has("w_lin") || f.has("w_ang")))
       f.fail(f.node("weights"), f.field("weights"), "'code' sets w_lin and w_ang itself (1/mm, 1/deg); remove w_lin and w_ang or the weights key");
     if (f.has("free")) s.alignment.free = parse_free_axes(f, "free");
+    s.alignment.reference = f.choice("reference", {"grasp_point", "origin"}, "grasp_point");
     f.finish();
   } else {
     top.node("alignment", false);
   }
+  // d_lin of Eq. 2 and A_p are measured at this point of the object (alignment_criterion.hpp)
+  s.alignment.p_OR = s.alignment.reference == "grasp_point" ? Vec3(s.X_OT_nominal.translation()) : Vec3(Vec3::Zero());
   if (top.has("quality")) {
     Fields f = top.map("quality");
     if (f.has("weights")) {

@@ -2,7 +2,12 @@
 //
 // A held grasp is aligned when the object's pose in the TCP frame after the hold is close to the
 // nominal grasp's: max(d_ang · w_ang, d_lin · w_lin) < ε (paper Eq. 2, d_lin in mm, d_ang in
-// degrees). Some directions no parallel gripper can correct, or the task does not care about
+// degrees). d_lin is measured at a reference point of the object, by default the grasp point
+// (the object's point at the TCP of the nominal grasp), not at the mesh's origin: where a CAD
+// file puts its origin is arbitrary, and 50 mm from the grasp (the heatshield's end) a 2° turn
+// alone moves the origin 1.7 mm, beyond the 1 mm of Eq. 2. At the grasp point, a grasp the
+// fingers did not correct at all keeps exactly the perturbation's offset, which is what the A
+// index compares against. Some directions no parallel gripper can correct, or the task does not care about
 // (a sheet part may sit anywhere along a slot that runs across it): the scenario lists them as
 // free TCP-frame axes (`alignment.free`), and the test then ignores them:
 //
@@ -46,11 +51,13 @@ struct AlignmentError {
 
 /// The error of a final object pose against the expected one, both in the TCP frame, with the
 /// free axes ignored (rules above).
-AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free);
+/// p_OR: the reference point in the object frame (AlignmentSpec::p_OR).
+AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free,
+                               const Vec3& p_OR = Vec3::Zero());
 
 /// Per TCP axis: |Δp| along x, y, z (mm) and the rotation about x, y, z (deg, the twist of the
 /// rotation about that axis) of the final pose against the expected one.
-std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_final);
+std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_final, const Vec3& p_OR = Vec3::Zero());
 
 /// One way of deciding "aligned".
 struct AlignmentReading {
@@ -60,10 +67,12 @@ struct AlignmentReading {
   double w_ang = 0.25;  ///< per degree
   double epsilon = 1.0;
   bool inclusive = false;  ///< ≤ ε (the public code) instead of < ε (the paper)
+  Vec3 p_OR = Vec3::Zero();  ///< where d_lin is measured, object frame (m)
   bool aligned(const AlignmentError& e) const;
-  bool aligned(const Pose& X_TO_expected, const Pose& X_TO_final) const {
-    return aligned(alignment_error(X_TO_expected, X_TO_final, free));
+  AlignmentError error(const Pose& X_TO_expected, const Pose& X_TO_final) const {
+    return alignment_error(X_TO_expected, X_TO_final, free, p_OR);
   }
+  bool aligned(const Pose& X_TO_expected, const Pose& X_TO_final) const { return aligned(error(X_TO_expected, X_TO_final)); }
 };
 
 /// The scenario's alignment test (paper Eq. 2; alignment_criterion.hpp).
@@ -74,6 +83,9 @@ struct AlignmentSpec {
   FreeAxes free;         ///< TCP-frame axes the test ignores (`alignment.free`; default none)
   /// "paper": w_lin, w_ang as given, < ε; "code": the public code's 1/mm and 1/°, ≤ ε.
   std::string weights = "paper";
+  /// "grasp_point" (the object's point at the nominal TCP) or "origin" (the mesh's origin).
+  std::string reference = "grasp_point";
+  Vec3 p_OR = Vec3::Zero();  ///< the reference point in the object frame, m (set by the scenario parser)
   /// The reading that decides a grasp's outcome: the free axes with these weights.
   AlignmentReading criterion() const;
   /// The readings every alignment report shows: "strict" (no free axes), "free" (the scenario's

@@ -24,7 +24,9 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
     grasps.push_back(r.X_OT_grasp);
     held.push_back(r.held());
     if (!r.held()) continue;
-    held_poses.push_back(r.X_TO_final);
+    // the pose of a frame at the alignment reference point (the grasp point by default), so that A_p
+    // is the spread of that point and not of wherever the mesh has its origin
+    held_poses.push_back(r.X_TO_final * Eigen::Translation3d(s.alignment.p_OR));
     held_records.push_back(&r);
   }
   std::vector<double> eps(held_records.size(), 0.0);
@@ -34,7 +36,7 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
   double eps_sum = 0;
   for (double e : eps) eps_sum += e;  // in grasp order, whatever the threads did
   q.index["C"] = coverage(grasps, held, {s.quality.coverage_radius_m, s.quality.coverage_angle_rad, s.quality.coverage_angle_rad});
-  q.align = alignment(held_poses, X_TO_expected, s.quality.evaluation);
+  q.align = alignment(held_poses, X_TO_expected * Eigen::Translation3d(s.alignment.p_OR), s.quality.evaluation);
   q.index["A"] = q.align.A;
   q.aligned_fraction = q.evaluation.held() > 0 ? static_cast<double>(q.evaluation.success) / q.evaluation.held() : 0.0;
   q.index["W"] = held_poses.empty() ? 0.0 : eps_sum / static_cast<double>(held_poses.size());
