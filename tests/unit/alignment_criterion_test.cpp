@@ -128,3 +128,29 @@ TEST(AlignmentCriterion, ReadingsWeighAndCompareAsTheyDeclare) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(AlignmentCriterion, PositionIsMeasuredAtTheReferencePoint) {
+  // the object turned 10° about the TCP's z axis through its point p_OR: that point did not move
+  const Vec3 p_OR(0.0, 0.0, 0.05);  // 50 mm from the object's origin, along its z
+  const Pose X_TO_e = expected_pose();
+  const Vec3 p_TR = X_TO_e * p_OR;
+  Pose X_TO_f = X_TO_e;
+  X_TO_f.linear() = rot(2, 10) * X_TO_e.linear();
+  X_TO_f.translation() = p_TR - X_TO_f.linear() * p_OR;
+  EXPECT_NEAR(alignment_error(X_TO_e, X_TO_f, FreeAxes{}, p_OR).mm, 0.0, 1e-9);
+  EXPECT_NEAR(alignment_error(X_TO_e, X_TO_f, FreeAxes{}, p_OR).deg, 10.0, 1e-9);
+  // at the origin, 50 mm away, the same turn moves it along a chord: 2·r·sin 5°, r its distance
+  // from the turn's axis (the TCP z line through the reference point)
+  const Vec3 d_T = X_TO_e.linear() * -p_OR;
+  const double r_mm = std::hypot(d_T.x(), d_T.y()) * 1e3;
+  EXPECT_GT(r_mm, 10.0);
+  EXPECT_NEAR(alignment_error(X_TO_e, X_TO_f, FreeAxes{}).mm, 2 * r_mm * std::sin(5 * kDeg), 1e-9);
+  EXPECT_NEAR(axis_errors(X_TO_e, X_TO_f, p_OR)[0] + axis_errors(X_TO_e, X_TO_f, p_OR)[1], 0.0, 1e-9);
+  AlignmentSpec spec;
+  spec.p_OR = p_OR;
+  for (const AlignmentReading& r : spec.readings()) EXPECT_NEAR(r.error(X_TO_e, X_TO_f).mm, 0.0, 1e-9) << r.name;
+}
+
+}  // namespace

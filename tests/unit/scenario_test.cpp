@@ -252,6 +252,11 @@ TEST(Scenario, AlignmentFreeAxesAndWeights) {
   s = load_scenario(test::scenario("cube"));
   EXPECT_FALSE(s.alignment.free.any());  // default: the strict test
   EXPECT_EQ(s.alignment.weights, "paper");
+  // d_lin is measured at the grasp point: the object's point at the nominal TCP
+  EXPECT_EQ(s.alignment.reference, "grasp_point");
+  EXPECT_TRUE(s.alignment.p_OR.isApprox(s.X_OT_nominal.translation()));
+  s = parse_scenario(with_alignment("{reference: origin}"), test::scenario("cube"));
+  EXPECT_TRUE(s.alignment.p_OR.isZero());
   // the paper's scenarios declare theirs (scenarios/README.md says why)
   EXPECT_EQ(load_scenario(test::scenario("bracket")).alignment.free.text(), "z");
   EXPECT_EQ(load_scenario(test::scenario("heatshield")).alignment.free.text(), "y");
