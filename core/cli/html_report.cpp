@@ -282,6 +282,13 @@ nlohmann::json report_data(const fs::path& dir) {
                   s.at("engine").get<std::string>().c_str(), s.at("grasps").get<int>(), s.at("total").at("success_pct").get<double>(),
                   s.at("total").at("misaligned_pct").get<double>(), s.at("total").at("failure_pct").get<double>());
     headline = b;
+    // with free axes, the strict success beside it (alignment_criterion.hpp)
+    const nlohmann::json& readings = s.at("total").value("readings", nlohmann::json::object());
+    if (readings.contains("free")) {
+      std::snprintf(b, sizeof b, " with free axes %s (strict: %.1f %% success)", s.at("alignment").at("free").get<std::string>().c_str(),
+                    readings.at("strict").at("success_pct").get<double>());
+      headline += b;
+    }
   } else if (kind == "compare") {
     R["compare"] = compare_data(dir);
     const nlohmann::json c = read_json(dir / "compare.json");
