@@ -71,6 +71,9 @@ struct Section {
 };
 Section section_at(const TriMesh& finger, double z);
 
+/// V: 1 − (volume of both fingers) / limit, never below 0.
+double volume_index(const FingerPair& fingers, double volume_limit_m3);
+
 /// The seven indices and Q, with what they were computed from.
 struct QualityReport {
   std::map<std::string, double> index;  ///< S C R A W T V

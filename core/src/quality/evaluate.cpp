@@ -6,6 +6,10 @@
 
 namespace ff {
 
+double volume_index(const FingerPair& fingers, double volume_limit_m3) {
+  return std::max(0.0, 1 - (signed_volume(fingers.left) + signed_volume(fingers.right)) / volume_limit_m3);
+}
+
 QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const std::vector<GraspRecord>& evaluation,
                                const std::vector<GraspRecord>& robustness, const Pose& X_TO_expected, int threads) {
   QualityReport q;
@@ -46,7 +50,7 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
   q.stress_right_Pa = finger_stress(model.fingers.right, s.gripper.force_N, contact_z).max_Pa;
   q.index["T"] = std::max(0.0, 1 - std::max(q.stress_left_Pa, q.stress_right_Pa) / s.quality.stress_limit_Pa);
   q.volume_m3 = signed_volume(model.fingers.left) + signed_volume(model.fingers.right);
-  q.index["V"] = std::max(0.0, 1 - q.volume_m3 / s.quality.volume_limit_m3);
+  q.index["V"] = volume_index(model.fingers, s.quality.volume_limit_m3);
   q.Q = objective(q.index, s.quality.weights);
 
   for (const OutcomeCounts* c : {&q.evaluation, &q.robustness})
