@@ -473,14 +473,22 @@ TEST(Cli, AlignKilledLeavesNothingPartialAndRerunsToTheSameResult) {
   ff::test::TempDir dir;
   const auto killed = dir / "killed", whole = dir / "whole";
   const std::string args = "align " + scen("bracket") + " --method pfo --every 10 -o ";
-  const std::string cmd = std::string(FF_BINARY_DIR) + "/fingerforge " + args + killed.string() + " >/dev/null 2>&1 & echo $!";
+  const auto log = dir / "stderr.log";
+  const std::string cmd =
+      std::string(FF_BINARY_DIR) + "/fingerforge " + args + killed.string() + " >/dev/null 2>" + log.string() + " & echo $!";
   FILE* p = popen(cmd.c_str(), "r");
   int pid = 0;
   ASSERT_EQ(fscanf(p, "%d", &pid), 1);
   pclose(p);
-  usleep(2500000);  // the sweeps of 130 grasps take several seconds
+  // kill it while the sweeps run: once its progress log says the batch began (not after a fixed
+  // time, which a loaded machine can outlast), and check the batch had not finished by then
+  for (int i = 0; i < 1200 && read(log).find("align bracket: 130 grasps") == std::string::npos; ++i) usleep(50000);
+  usleep(300000);
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   usleep(200000);
+  const std::string progress = read(log);
+  ASSERT_NE(progress.find("align bracket: 130 grasps"), std::string::npos) << "the sweeps never began: " << progress;
+  ASSERT_EQ(progress.find("grasps in"), std::string::npos) << "the sweeps had finished before the kill: " << progress;
   for (const char* f : {"grasps.csv", "summary.json", "table.md", "alignment.svg"})
     EXPECT_FALSE(std::filesystem::exists(killed / f)) << f << " written before the sweeps finished";
   if (std::filesystem::exists(killed))
