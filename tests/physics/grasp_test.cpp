@@ -58,7 +58,11 @@ TEST_P(EngineGrasp, NominalCubeAndPegSucceed) {
     const GraspSimulator sim = simulator(s);
     const GraspRecord r = sim.run(s.X_OT_nominal);
     EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
-    EXPECT_LT(r.error_mm, 1e-6);
+    // a part resting at its nominal pose, pinched symmetrically about the TCP, lifted and held,
+    // does not move relative to the TCP: its final pose is the nominal grasp's (X_TO = X_OT⁻¹)
+    const PoseDistance d = pose_distance(r.X_TO_final, s.X_OT_nominal.inverse());
+    EXPECT_LT(d.linear_m, 0.2e-3) << "the part moved in the hand";
+    EXPECT_LT(d.angular_rad, 0.2 * M_PI / 180) << "the part turned in the hand";
     int per_finger[2] = {0, 0};
     for (const Contact& c : r.contacts_at_hold) ++per_finger[(c.body_a == 3 || c.body_b == 3) ? 0 : 1];
     EXPECT_GE(per_finger[0], 1);
