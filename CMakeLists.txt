@@ -13,12 +13,9 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
-option(FF_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(FF_WERROR "Treat warnings as errors (.ci/run turns it on: FF_WERROR=ON bash setup.sh test)" OFF)
 option(FF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(FF_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang; implies the sanitizers)" OFF)
-if(DEFINED ENV{CI})
-  set(FF_WERROR ON)
-endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FF_WERROR)

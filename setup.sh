@@ -48,7 +48,10 @@ launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 # configured every time (a second of work): the report's viewer is a target only once its npm
 # packages are there, and an older build tree may predate them
-if [ -f build/build.ninja ]; then cmake -S . -B build >/dev/null; else cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}"; fi
+# FF_WERROR=ON|OFF (the environment) sets -Werror at every configure, not only the first; .ci/run sets ON
+werror=()
+[ -n "${FF_WERROR:-}" ] && werror=(-DFF_WERROR="$FF_WERROR")
+if [ -f build/build.ninja ]; then cmake -S . -B build "${werror[@]}" >/dev/null; else cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "${werror[@]}"; fi
 cmake --build build -j2
 
 case "$job" in

@@ -35,7 +35,10 @@ bool FreeAxes::any() const { return std::find(axis.begin(), axis.end(), true) !=
 std::string FreeAxes::text() const {
   std::string t;
   for (std::size_t i = 0; i < axis.size(); ++i)
-    if (axis[i]) t += (t.empty() ? "" : " ") + std::string(kTcpAxes[i]);
+    if (axis[i]) {
+      if (!t.empty()) t += ' ';
+      t += kTcpAxes[i];
+    }
   return t.empty() ? "none" : t;
 }
 
