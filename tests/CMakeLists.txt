@@ -41,8 +41,11 @@ function(ff_test name label)
   # Simbody, whose compliant contact costs 20–200 s per case (its analytic and contact-physics
   # cases stay in the physics label: 3–90 s each).
   set(slow_tests "*Slow.*:*EngineGrasp.*/simbody")
-  gtest_discover_tests(${name} TEST_FILTER "-${slow_tests}" PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
-  gtest_discover_tests(${name} TEST_FILTER "${slow_tests}" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 3600 DISCOVERY_TIMEOUT 60)
+  # a GTEST_SKIP shows as "Skipped" in ctest's summary, not as a pass
+  set(skipped SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+  gtest_discover_tests(${name} TEST_FILTER "-${slow_tests}" PROPERTIES LABELS ${label} ${skipped} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} TEST_FILTER "${slow_tests}" TEST_SUFFIX " (slow)" PROPERTIES LABELS slow TIMEOUT 3600 ${skipped}
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
 
 ff_test(unit_tests unit
