@@ -4,7 +4,7 @@
 # followed by the full alignment sweeps of its best design (1246 bracket, 1526 heatshield
 # grasps), judged strictly, with the scenario's free axes and with the public code's weights
 # (docs/experiments.md). Outputs go to results/<scenario>-<method>/, the plots are copied to
-# docs/results/. About 1.5-2 hours on 2 cores.
+# docs/results/. About 1 h 45 min on 2 cores (measured 2026-12-18, beside other jobs).
 #   docs/reproduce-results.sh [scenario-method ...]   e.g. bracket-pfo heatshield-ifm (default: all four)
 #   FF_BIN=other-build/fingerforge docs/reproduce-results.sh   (another build of the program)
 set -euo pipefail

@@ -339,7 +339,9 @@ void check_align(const std::string& scenario, const std::string& extra, int expe
     EXPECT_GE(scenario_reading["success_pct"].get<double>(), rd["strict"]["success_pct"].get<double>()) << axis;
     for (const char* k : {"strict", "code"}) EXPECT_EQ(rd[k]["failure_pct"], rates["failure_pct"]) << axis << ' ' << k;
   }
-  if (free != "none") EXPECT_NE(read(a / "table.md").find("free axes (" + free + "): S / M %"), std::string::npos);
+  if (free != "none") {
+    EXPECT_NE(read(a / "table.md").find("free axes (" + free + "): S / M %"), std::string::npos);
+  }
 }
 }  // namespace
 
