@@ -13,8 +13,7 @@ nlohmann::json Rates::json() const {
 
 std::string reading_label(const AlignmentReading& r) {
   const std::string axes = r.free.any() ? "free axes (" + r.free.text() + ")" : "";
-  const bool code = r.name == "code" || (r.name == "scenario" && r.inclusive);
-  if (code) return "code weights" + (axes.empty() ? std::string() : ", " + axes);
+  if (r.name == "code") return "code weights" + (axes.empty() ? std::string() : ", " + axes);
   return axes.empty() ? "strict" : axes;
 }
 
@@ -27,19 +26,24 @@ std::vector<std::vector<Outcome>> outcomes_by_reading(const std::vector<GraspRec
   return out;
 }
 
-void BeyondByAxis::add(const GraspRecord& r, const std::optional<Pose>& X_TO_expected, const AlignmentReading& criterion) {
-  if (!r.held() || !X_TO_expected) return;
+Rates rates_of(const std::vector<Outcome>& outcomes) {
+  Rates r;
+  for (Outcome o : outcomes) r.add(o);
+  return r;
+}
+
+void BeyondByAxis::add(const std::array<double, 6>& e, const AlignmentReading& criterion) {
   ++held;
-  const std::array<double, 6> e = axis_errors(*X_TO_expected, r.X_TO_final, criterion.p_OR);
   for (int i = 0; i < 6; ++i) {
-    const double weighted = e[i] * (i < 3 ? criterion.w_lin : criterion.w_ang);
-    if (criterion.inclusive ? weighted > criterion.epsilon : weighted >= criterion.epsilon) ++beyond[i];
+    // that axis's error alone, judged by the criterion itself
+    const AlignmentError alone = i < 3 ? AlignmentError{e[i], 0} : AlignmentError{0, e[i]};
+    if (!criterion.aligned(alone)) ++beyond[i];
   }
 }
 
 nlohmann::json BeyondByAxis::json() const {
   nlohmann::json j{{"held", held}};
-  for (int i = 0; i < 6; ++i) j[std::string(kTcpAxes[i]) + "_pct"] = held ? 100.0 * beyond[i] / held : 0.0;
+  for (int i = 0; i < 6; ++i) j[std::string(kTcpAxes[i]) + "_pct"] = pct(i);
   return j;
 }
 

@@ -22,6 +22,9 @@ struct Rates {
   nlohmann::json json() const;
 };
 
+/// The rates of a list of outcomes.
+Rates rates_of(const std::vector<Outcome>& outcomes);
+
 /// "strict", "free axes (z)", "code weights, free axes (z)".
 std::string reading_label(const AlignmentReading& r);
 
@@ -31,13 +34,16 @@ std::vector<std::vector<Outcome>> outcomes_by_reading(const std::vector<GraspRec
                                                       const std::vector<AlignmentReading>& readings);
 
 /// Per TCP axis (kTcpAxes), how many held grasps that axis alone puts beyond the scenario
-/// criterion's threshold (its error along or about that axis, weighted, ≥ ε): where the
-/// misalignment comes from. Counted over the held grasps of `records`.
+/// criterion's threshold (its error along or about that axis alone not aligned): where the
+/// misalignment comes from.
 struct BeyondByAxis {
   int held = 0;
   std::array<int, 6> beyond{};
-  void add(const GraspRecord& r, const std::optional<Pose>& X_TO_expected, const AlignmentReading& criterion);
-  /// {held, x_pct, y_pct, …}: percent of the held grasps
+  /// One held grasp, by its axis_errors.
+  void add(const std::array<double, 6>& axis_errors, const AlignmentReading& criterion);
+  /// Percent of the held grasps beyond on axis i.
+  double pct(int i) const { return held ? 100.0 * beyond[i] / held : 0.0; }
+  /// {held, x_pct, y_pct, …}
   nlohmann::json json() const;
 };
 

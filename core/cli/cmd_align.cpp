@@ -89,7 +89,8 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
                   unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
     csv << line;
     for (std::size_t k = 0; k < R; ++k) csv << ',' << to_string(by_reading[k][i]);
-    const std::array<double, 6> e = r.held() && expected ? axis_errors(*expected, r.X_TO_final, A.p_OR) : std::array<double, 6>{};
+    const bool judged = r.held() && expected;  // a pose error exists
+    const std::array<double, 6> e = judged ? axis_errors(*expected, r.X_TO_final, A.p_OR) : std::array<double, 6>{};
     for (double v : e) {
       char b[32];
       std::snprintf(b, sizeof b, ",%.6g", v);
@@ -100,7 +101,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     for (Group* g : {&per_axis[samples[i].axis], samples[i].axis.size() == 3 ? &angle : &position, &total}) {
       g->scenario.add(r.outcome);
       for (std::size_t k = 0; k < R; ++k) g->reading[k].add(by_reading[k][i]);
-      g->beyond.add(r, expected, criterion);
+      if (judged) g->beyond.add(e, criterion);
     }
   }
   auto group_json = [&](const Group& g) {
@@ -156,7 +157,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     table << "| " << name << " | " << b.held;
     for (int k = 0; k < 6; ++k) {
       char c[32];
-      std::snprintf(c, sizeof c, " | %.1f", b.held ? 100.0 * b.beyond[k] / b.held : 0.0);
+      std::snprintf(c, sizeof c, " | %.1f", b.pct(k));
       table << c;
     }
     table << " |\n";

@@ -75,6 +75,7 @@ Command add_compare_command(CLI::App& app) {
               std::string name, contact_handling;
               std::vector<GraspRecord> records;
               std::vector<std::vector<Outcome>> by_reading;  // [reading][grasp], alignment_readings.hpp
+              std::vector<Rates> reading_rates;              // [reading]
               double wall_s = 0;
               std::vector<PhysicsCheck> checks;
             };
@@ -97,6 +98,7 @@ Command add_compare_command(CLI::App& app) {
               r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
               progress.finish();
               r.by_reading = outcomes_by_reading(r.records, sim.expected_pose(), readings);
+              for (const auto& outcomes : r.by_reading) r.reading_rates.push_back(rates_of(outcomes));
               r.checks = analytic_checks(*engine, settings, Registry::global().require(PluginKind::Engine, name).has("stiction"));
               runs.push_back(std::move(r));
             }
@@ -125,11 +127,7 @@ Command add_compare_command(CLI::App& app) {
                                     {"by_reason", c.by_reason},
                                     {"ms_per_grasp", 1e3 * r.wall_s / static_cast<double>(grasps.size())},
                                     {"physics_checks", checks}};
-              for (std::size_t k = 0; k < readings.size(); ++k) {
-                Rates rt;
-                for (Outcome o : r.by_reading[k]) rt.add(o);
-                per_engine[r.name]["readings"][readings[k].name] = rt.json();
-              }
+              for (std::size_t k = 0; k < readings.size(); ++k) per_engine[r.name]["readings"][readings[k].name] = r.reading_rates[k].json();
               char row[300];
               std::snprintf(row, sizeof row, "| %s | %s | %.1f | %.1f | %.1f | %.1f |\n", r.name.c_str(), r.contact_handling.c_str(),
                             100.0 * c.success / c.total, 100.0 * c.misaligned / c.total, 100.0 * c.failure / c.total,
@@ -143,9 +141,7 @@ Command add_compare_command(CLI::App& app) {
             md << "|\n";
             for (const PerEngine& r : runs) {
               md << "| " << r.name;
-              for (const auto& outcomes : r.by_reading) {
-                Rates rt;
-                for (Outcome o : outcomes) rt.add(o);
+              for (const Rates& rt : r.reading_rates) {
                 char b[32];
                 std::snprintf(b, sizeof b, " | %.1f", rt.pct(rt.s));
                 md << b;

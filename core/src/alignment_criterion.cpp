@@ -90,8 +90,9 @@ bool AlignmentReading::aligned(const AlignmentError& e) const {
 }
 
 AlignmentReading AlignmentSpec::criterion() const {
-  if (weights == "code") return {"scenario", free, 1.0, 1.0, epsilon, true, p_OR};
-  return {"scenario", free, w_lin, w_ang, epsilon, false, p_OR};
+  // named as the reading of readings() it equals
+  if (weights == "code") return {"code", free, 1.0, 1.0, epsilon, true, p_OR};
+  return {free.any() ? "free" : "strict", free, w_lin, w_ang, epsilon, false, p_OR};
 }
 
 std::vector<AlignmentReading> AlignmentSpec::readings() const {

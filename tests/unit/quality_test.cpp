@@ -195,7 +195,7 @@ TEST(QualityV, VolumeOfExactSolids) {
   // round finger of 10 mm × 50 mm beside one (3.93 cm³), and fingers beyond the limit: 0
   FingerPair pair;
   pair.left = pair.right = finger_shape_mesh(block);
-  EXPECT_NEAR(volume_index(pair, 200e-6), 0.9, 1e-9);
+  EXPECT_NEAR(volume_index(finger_volume(pair), 200e-6), 0.9, 1e-9);
   FingerShape round;
   round.kind = FingerShape::Kind::Round;
   round.thickness_m = round.width_m = 0.010;
@@ -203,8 +203,8 @@ TEST(QualityV, VolumeOfExactSolids) {
   pair.right = finger_shape_mesh(round);
   const double v_round = signed_volume(pair.right);
   EXPECT_NEAR(v_round, M_PI * 0.005 * 0.005 * 0.050, 0.02 * v_round);  // a polygonal cylinder, within 2 %
-  EXPECT_NEAR(volume_index(pair, 200e-6), 1 - (1e-5 + v_round) / 200e-6, 1e-12);
-  EXPECT_EQ(volume_index(pair, 5e-6), 0.0);
+  EXPECT_NEAR(volume_index(finger_volume(pair), 200e-6), 1 - (1e-5 + v_round) / 200e-6, 1e-12);
+  EXPECT_EQ(volume_index(finger_volume(pair), 5e-6), 0.0);
 }
 
 TEST(QualityW, MeanOverHeldGraspsWhateverTheThreadCount) {

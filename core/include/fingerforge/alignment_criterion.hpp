@@ -7,11 +7,13 @@
 // file puts its origin is arbitrary, and 50 mm from the grasp (the heatshield's end) a 2° turn
 // alone moves the origin 1.7 mm, beyond the 1 mm of Eq. 2. At the grasp point, a grasp the
 // fingers did not correct at all keeps exactly the perturbation's offset, which is what the A
-// index compares against. Some directions no parallel gripper can correct, or the task does not care about
-// (a sheet part may sit anywhere along a slot that runs across it): the scenario lists them as
-// free TCP-frame axes (`alignment.free`), and the test then ignores them:
+// index compares against.
 //
-// - translation along a free axis: d_lin is the distance of the object's origin from the line
+// Some directions no parallel gripper can correct, or the task does not care about (a sheet part
+// may sit anywhere along a slot that runs across it): the scenario lists them as free TCP-frame
+// axes (`alignment.free`), and the test then ignores them:
+//
+// - translation along a free axis: d_lin is the distance of the reference point from the line
 //   (or plane) through its expected position along the free axes;
 // - one free rotation axis a: d_ang is the angle between the object's a-axis and a (the swing
 //   of the rotation, its twist about a ignored);
@@ -41,7 +43,6 @@ struct FreeAxes {
   bool any() const;
   /// "y thy", or "none".
   std::string text() const;
-  bool operator==(const FreeAxes& o) const { return axis == o.axis; }
 };
 
 struct AlignmentError {
@@ -61,7 +62,7 @@ std::array<double, 6> axis_errors(const Pose& X_TO_expected, const Pose& X_TO_fi
 
 /// One way of deciding "aligned".
 struct AlignmentReading {
-  std::string name;  ///< "strict", "free", "code", or "scenario"
+  std::string name;  ///< "strict" (no free axes), "free" (free axes), "code" (the public code's weights)
   FreeAxes free;
   double w_lin = 1.0;   ///< per mm
   double w_ang = 0.25;  ///< per degree

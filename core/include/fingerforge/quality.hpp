@@ -71,8 +71,10 @@ struct Section {
 };
 Section section_at(const TriMesh& finger, double z);
 
+/// The volume of both fingers (m³).
+double finger_volume(const FingerPair& fingers);
 /// V: 1 − (volume of both fingers) / limit, never below 0.
-double volume_index(const FingerPair& fingers, double volume_limit_m3);
+double volume_index(double finger_volume_m3, double volume_limit_m3);
 
 /// The seven indices and Q, with what they were computed from.
 struct QualityReport {

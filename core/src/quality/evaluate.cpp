@@ -6,8 +6,10 @@
 
 namespace ff {
 
-double volume_index(const FingerPair& fingers, double volume_limit_m3) {
-  return std::max(0.0, 1 - (signed_volume(fingers.left) + signed_volume(fingers.right)) / volume_limit_m3);
+double finger_volume(const FingerPair& fingers) { return signed_volume(fingers.left) + signed_volume(fingers.right); }
+
+double volume_index(double finger_volume_m3, double volume_limit_m3) {
+  return std::max(0.0, 1 - finger_volume_m3 / volume_limit_m3);
 }
 
 QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const std::vector<GraspRecord>& evaluation,
@@ -49,8 +51,8 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
   q.stress_left_Pa = finger_stress(model.fingers.left, s.gripper.force_N, contact_z).max_Pa;
   q.stress_right_Pa = finger_stress(model.fingers.right, s.gripper.force_N, contact_z).max_Pa;
   q.index["T"] = std::max(0.0, 1 - std::max(q.stress_left_Pa, q.stress_right_Pa) / s.quality.stress_limit_Pa);
-  q.volume_m3 = signed_volume(model.fingers.left) + signed_volume(model.fingers.right);
-  q.index["V"] = volume_index(model.fingers, s.quality.volume_limit_m3);
+  q.volume_m3 = finger_volume(model.fingers);
+  q.index["V"] = volume_index(q.volume_m3, s.quality.volume_limit_m3);
   q.Q = objective(q.index, s.quality.weights);
 
   for (const OutcomeCounts* c : {&q.evaluation, &q.robustness})
