@@ -5,19 +5,29 @@
 # grasps), judged strictly, with the scenario's free axes and with the public code's weights
 # (docs/experiments.md). Outputs go to results/<scenario>-<method>/, the plots are copied to
 # docs/results/. About 1 h 45 min on 2 cores (measured 2026-12-18, beside other jobs).
-#   docs/reproduce-results.sh [scenario-method ...]   e.g. bracket-pfo heatshield-ifm (default: all four)
+# The co-design (pfo-ifm) runs the same way; a run name ending in @<algorithm> uses that NLopt
+# algorithm instead of Nelder-Mead and skips the sweeps (it compares optimizers on Q alone).
+#   docs/reproduce-results.sh [scenario-method[@algorithm] ...]
+#       e.g. bracket-pfo heatshield-pfo-ifm bracket-pfo-ifm@direct-l (default: the six of docs/results.md)
 #   FF_BIN=other-build/fingerforge docs/reproduce-results.sh   (another build of the program)
+#   FF_THREADS=1 docs/reproduce-results.sh ...                  (threads per run; results do not depend on it)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=("$@")
-[ ${#runs[@]} -gt 0 ] || runs=(bracket-pfo bracket-ifm heatshield-pfo heatshield-ifm)
+[ ${#runs[@]} -gt 0 ] || runs=(bracket-pfo bracket-ifm bracket-pfo-ifm heatshield-pfo heatshield-ifm heatshield-pfo-ifm)
 mkdir -p results docs/results
 for run in "${runs[@]}"; do
-  s=${run%-*} m=${run##*-}
+  name=${run%@*} algorithm=nelder-mead
+  [ "$name" = "$run" ] || algorithm=${run#*@}
+  s=${name%%-*} m=${name#*-}
+  extra=()
+  [ "$algorithm" = nelder-mead ] || extra=(--no-align)
+  [ -z "${FF_THREADS:-}" ] || extra+=(--threads "$FF_THREADS")
   rm -rf "results/$run"
   /usr/bin/time -v "${FF_BIN:-build/fingerforge}" design "scenarios/$s/scenario.yaml" --method "$m" --budget 60 --grasps 100 \
-    -o "results/$run" 2> "results/$run.log" || { tail -5 "results/$run.log"; exit 1; }
+    --algorithm "$algorithm" "${extra[@]}" -o "results/$run" 2> "results/$run.log" || { tail -5 "results/$run.log"; exit 1; }
   grep -E "Elapsed|Maximum resident" "results/$run.log"
+  [ "$algorithm" = nelder-mead ] || continue
   mkdir -p "docs/results/$run"
   cp "results/$run/alignment/table.md" "docs/results/$run/table.md"
   [ -f "results/$run/alignment/alignment.png" ] && cp "results/$run/alignment/alignment.png" "docs/results/$run/"

@@ -1,59 +1,32 @@
 // The mounting interface added to a finger: CGAL's corefinement does the booleans on exact
 // (EPECK) coordinates, because the flange's back face is coplanar with the finger's mount face by
-// construction, and coplanar faces are where floating-point booleans fail. This is the only CGAL
-// translation unit of core (it takes ~50 s and ~2 GB to compile).
+// construction, and coplanar faces are where floating-point booleans fail (cgal_mesh.hpp).
 #include "fingerforge/finger_mount.hpp"
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/intersection.h>
-#include <CGAL/Surface_mesh.h>
 
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
+#include "cgal_mesh.hpp"
 #include "fingerforge/fingers_api.hpp"
 
 namespace ff {
 
 namespace {
 
-using Kernel = CGAL::Exact_predicates_exact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Mesh = CGAL::Surface_mesh<Point>;
+using cgal::from_cgal;
+using cgal::Mesh;
+using cgal::to_cgal;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 // Segments of every hole's polygon. Its vertices sit on r / cos(π/n), so the hole is at least
 // its nominal radius everywhere (a screw always fits); at 64 segments the corners stand out by
 // 0.12 % of r (3 µm on an M4 clearance hole).
 constexpr int kHoleSegments = 64;
-
-Mesh to_cgal(const TriMesh& m) {
-  Mesh out;
-  std::vector<Mesh::Vertex_index> v;
-  v.reserve(m.vertices.size());
-  for (const Vec3& p : m.vertices) v.push_back(out.add_vertex(Point(p.x(), p.y(), p.z())));
-  for (const auto& t : m.triangles) out.add_face(v[t[0]], v[t[1]], v[t[2]]);
-  return out;
-}
-
-TriMesh from_cgal(const Mesh& m) {
-  TriMesh out;
-  std::map<Mesh::Vertex_index, int> index;
-  for (Mesh::Vertex_index vi : m.vertices()) {
-    const Point& p = m.point(vi);
-    index[vi] = static_cast<int>(out.vertices.size());
-    out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
-  }
-  for (Mesh::Face_index f : m.faces()) {
-    std::vector<int> ids;
-    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) ids.push_back(index[vi]);
-    for (std::size_t k = 1; k + 1 < ids.size(); ++k) out.triangles.push_back({ids[0], ids[k], ids[k + 1]});
-  }
-  return out;
-}
 
 // A prism along z with a regular polygon section, from z0 to z1 (z1 > z0).
 Mesh hole_prism(double x, double y, double r, double z0, double z1) {

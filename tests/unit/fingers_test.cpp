@@ -1,10 +1,11 @@
-// Finger generation: the printability checks, the pfo-openscad and ifm-imprint plugins on the
+// Finger generation: the printability checks, the pfo-openscad, ifm-imprint and pfo-ifm plugins on the
 // paper's scenarios (start values and bounds), the imprint's geometry against hand-computed
 // cut-outs, objects the scenarios do not contain (torus, gear), and clean refusals.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "fingerforge/depth_image.hpp"
 #include "fingerforge/error.hpp"
@@ -49,22 +50,86 @@ void expect_printable(const GeneratedFingers& g, const std::string& what) {
   }
 }
 
+// Columns along x_F (the closing axis) of a mesh in the finger frame, on a given grid over
+// (y_F, z_F), and a grid over a mesh's outline.
+DepthImage columns_on(TriMesh m, const ColumnGrid& g) {
+  for (Vec3& p : m.vertices) p = Vec3(p.y(), p.z(), p.x());
+  return layered_depth_image(m, g);
+}
+ColumnGrid grid_over(const TriMesh& finger, double cell) {
+  const Aabb b = bounding_box(finger);
+  ColumnGrid g;
+  g.dx = g.dy = cell;
+  g.nx = static_cast<int>(std::ceil(b.size().y() / cell));
+  g.ny = static_cast<int>(std::ceil(b.size().z() / cell));
+  g.x0 = b.min.y() + cell / 2;
+  g.y0 = b.min.z() + cell / 2;
+  return g;
+}
+
 // Object columns along the finger's x_F, in the finger frame, and the finger's own columns.
 struct Columns {
   DepthImage object, finger;
 };
-Columns columns(const TriMesh& finger, TriMesh object_F, double cell) {
-  TriMesh f = finger;
-  for (Vec3& p : f.vertices) p = Vec3(p.y(), p.z(), p.x());
-  for (Vec3& p : object_F.vertices) p = Vec3(p.y(), p.z(), p.x());
-  const Aabb b = bounding_box(f);
-  ColumnGrid g;
-  g.dx = g.dy = cell;
-  g.nx = static_cast<int>(std::ceil(b.size().x() / cell));
-  g.ny = static_cast<int>(std::ceil(b.size().y() / cell));
-  g.x0 = b.min.x() + cell / 2;
-  g.y0 = b.min.y() + cell / 2;
-  return {layered_depth_image(object_F, g), layered_depth_image(f, g)};
+Columns columns(const TriMesh& finger, const TriMesh& object_F, double cell) {
+  const ColumnGrid g = grid_over(finger, cell);
+  return {columns_on(object_F, g), columns_on(finger, g)};
+}
+
+// The imprint pose computed from the fingers the imprint is cut into, independently of the
+// generator: per finger the travel from open to first contact with the object at the nominal
+// grasp (columns twice as fine as the imprint's), the object centred between the coupled
+// fingers, then closed `depth` further.
+struct ImprintPose {
+  double contact[2] = {1, 1};
+  double centre = 0, travel = 0;
+  TriMesh object_open_F[2];  ///< the object at the nominal grasp, in each open finger's frame
+  /// The object at the imprint pose in finger n's frame.
+  TriMesh object_F(int n) const {
+    TriMesh o = object_open_F[n];
+    Pose X = Pose::Identity();
+    X.translation() = Vec3(centre - contact[n] - travel, 0, 0);
+    transform(o, X);
+    return o;
+  }
+};
+ImprintPose imprint_pose(const Scenario& s, const TriMesh& object, const FingerPair& body, double depth, double cell) {
+  ImprintPose p;
+  for (Side side : {Side::Left, Side::Right}) {
+    const int n = side == Side::Left ? 0 : 1;
+    p.object_open_F[n] = object;
+    transform(p.object_open_F[n], X_TF_open(s, side).inverse() * s.X_OT_nominal.inverse());
+    const Columns c = columns(body.mesh(side), p.object_open_F[n], cell / 2);
+    for (std::size_t k = 0; k < c.finger.intervals.size(); ++k)
+      for (const auto& [flo, fhi] : c.finger.intervals[k])
+        for (const auto& [lo, hi] : c.object.intervals[k])
+          if (lo >= fhi - 1e-9) p.contact[n] = std::min(p.contact[n], lo - fhi);
+  }
+  p.centre = 0.5 * (p.contact[0] + p.contact[1]);
+  p.travel = p.centre + depth;
+  return p;
+}
+
+// How the object sits against a finger, column by column: the deepest overlap of the two and
+// the smallest gap in front of the finger.
+struct Fit {
+  double overlap = 0, gap = 1;
+  double y_overlap = 0, z_overlap = 0;  ///< where the deepest overlap is (finger frame)
+};
+Fit fit(const TriMesh& finger, const TriMesh& object_F, double cell) {
+  const Columns c = columns(finger, object_F, cell / 2);
+  Fit f;
+  for (std::size_t k = 0; k < c.finger.intervals.size(); ++k)
+    for (const auto& [flo, fhi] : c.finger.intervals[k])
+      for (const auto& [lo, hi] : c.object.intervals[k]) {
+        if (const double o = std::min(fhi, hi) - std::max(flo, lo); o > f.overlap) {
+          f.overlap = o;
+          f.y_overlap = c.finger.grid.x(static_cast<int>(k) % c.finger.grid.nx);
+          f.z_overlap = c.finger.grid.y(static_cast<int>(k) / c.finger.grid.nx);
+        }
+        if (lo >= fhi - 1e-4) f.gap = std::min(f.gap, lo - fhi);
+      }
+  return f;
 }
 
 }  // namespace
@@ -176,39 +241,12 @@ TEST(IfmImprint, ObjectAtTheImprintPoseSitsInTheCutOutWithoutIntersecting) {
     Case u = setup(test::scenario(name), "ifm");
     const double depth = 1.0e-3, clearance = 0.3e-3, cell = u.s.fingers.ifm.cell_m;
     const GeneratedFingers g = generate_fingers(u.method, u.s, u.object, {{"depth", 1.0}, {"clearance", 0.3}});
-    // first contact of the base shapes, from the same columns: the travel to the imprint pose
-    double contact[2];
-    TriMesh obj_F[2];
-    const FingerPair base = base_fingers(u.s);
+    const ImprintPose pose = imprint_pose(u.s, u.object, base_fingers(u.s), depth, cell);
     for (Side side : {Side::Left, Side::Right}) {
-      const int n = side == Side::Left ? 0 : 1;
-      obj_F[n] = u.object;
-      transform(obj_F[n], X_TF_open(u.s, side).inverse() * u.s.X_OT_nominal.inverse());
-      const Columns c = columns(base.mesh(side), obj_F[n], cell / 2);
-      contact[n] = 1;
-      for (std::size_t k = 0; k < c.finger.intervals.size(); ++k)
-        for (const auto& [flo, fhi] : c.finger.intervals[k])
-          for (const auto& [lo, hi] : c.object.intervals[k])
-            if (lo >= fhi - 1e-9) contact[n] = std::min(contact[n], lo - fhi);
-    }
-    const double centre = 0.5 * (contact[0] + contact[1]), travel = centre + depth;
-    for (Side side : {Side::Left, Side::Right}) {
-      const int n = side == Side::Left ? 0 : 1;
-      TriMesh o = obj_F[n];
-      Pose X = Pose::Identity();
-      X.translation() = Vec3(centre - contact[n] - travel, 0, 0);  // centred, then closed by travel
-      transform(o, X);
-      const Columns c = columns(g.pair.mesh(side), o, cell / 2);
-      double overlap = 0, gap = 1;
-      for (std::size_t k = 0; k < c.finger.intervals.size(); ++k)
-        for (const auto& [flo, fhi] : c.finger.intervals[k])
-          for (const auto& [lo, hi] : c.object.intervals[k]) {
-            overlap = std::max(overlap, std::min(fhi, hi) - std::max(flo, lo));
-            if (lo >= fhi - 1e-4) gap = std::min(gap, lo - fhi);
-          }
+      const Fit f = fit(g.pair.mesh(side), pose.object_F(side == Side::Left ? 0 : 1), cell);
       // sampling between the imprint's nodes: at most the slope over half a node
-      EXPECT_LT(overlap, 0.25e-3) << name << ' ' << to_string(side);
-      EXPECT_LT(gap, clearance + cell) << name << ' ' << to_string(side);
+      EXPECT_LT(f.overlap, 0.25e-3) << name << ' ' << to_string(side);
+      EXPECT_LT(f.gap, clearance + cell) << name << ' ' << to_string(side);
     }
   }
 }
@@ -265,4 +303,136 @@ TEST(IfmImprint, InvalidParametersAreRefusedCleanly) {
   } catch (const InvalidDesign& e) {
     EXPECT_NE(std::string(e.what()).find("printable minimum"), std::string::npos) << e.what();
   }
+}
+
+// pfo-ifm (co-design): the PFO script's body with the object imprinted into it.
+
+// At the start values, and with either part (the body's parameters, the imprint's) at all its
+// lower or all its upper bounds, the fingers are printable, except one design the gripper cannot
+// close on: the bracket's PFO slot takes the bead 1 mm deeper than the IFM base block, so its
+// imprint pose at the deepest imprint (2 mm) needs 21 mm of the 20 mm stroke — refused by name.
+TEST(PfoIfm, BracketAndHeatshieldAtStartAndEitherPartsBoundsArePrintable) {
+  for (const char* name : {"bracket", "heatshield"}) {
+    Case u = setup(test::scenario(name), "pfo-ifm");
+    std::set<std::string> body;
+    for (const ParamSpec& p : u.s.fingers.pfo->params) body.insert(p.name);
+    for (int which = 0; which < 5; ++which) {
+      const bool upper = which % 2 == 0, of_body = which <= 2;
+      ParamValues v;
+      if (which > 0)
+        for (const auto& [k, x] : at_bound(u.method.params, upper))
+          if (body.count(k) == static_cast<std::size_t>(of_body)) v[k] = x;
+      const std::string what = std::string(name) + " case " + std::to_string(which);
+      if (std::string(name) == "bracket" && which == 4) {
+        try {
+          generate_fingers(u.method, u.s, u.object, v);
+          ADD_FAILURE() << what << ": the imprint pose beyond the stroke was accepted";
+        } catch (const InvalidDesign& e) {
+          EXPECT_NE(std::string(e.what()).find("mm of stroke"), std::string::npos) << e.what();
+        }
+        continue;
+      }
+      expect_printable(generate_fingers(u.method, u.s, u.object, v), what);
+    }
+  }
+}
+
+// The combined finger is the PFO body less the imprint. Against the body the script draws with
+// the same values, column by column along the closing axis on a grid twice as fine as the
+// imprint's: the object at the imprint pose (computed here from that body) enters the body by
+// about the depth but not the combined finger, and touches the latter within the clearance;
+// every column of the combined finger lies inside the body's; and where no object lies within
+// clearance + funnel + two nodes across the closing axis, the body is untouched.
+TEST(PfoIfm, CombinedFingersAreTheImprintCutIntoThePfoBody) {
+  for (const char* name : {"bracket", "heatshield"}) {
+    Case co = setup(test::scenario(name), "pfo-ifm");
+    Case pfo = setup(test::scenario(name), "pfo");
+    const double depth = 1.0e-3, clearance = 0.3e-3, funnel = 1.0e-3, cell = co.s.fingers.ifm.cell_m;
+    const GeneratedFingers g =
+        generate_fingers(co.method, co.s, co.object, {{"depth", 1.0}, {"clearance", 0.3}, {"funnel_width", 1.0}});
+    const GeneratedFingers body = generate_fingers(pfo.method, pfo.s, pfo.object, {});
+    expect_printable(g, name);
+    const ImprintPose pose = imprint_pose(co.s, co.object, body.pair, depth, cell);
+    for (Side side : {Side::Left, Side::Right}) {
+      const int n = side == Side::Left ? 0 : 1;
+      const std::string what = std::string(name) + ' ' + to_string(side);
+      const TriMesh object_F = pose.object_F(n);
+      EXPECT_GT(fit(body.pair.mesh(side), object_F, cell).overlap, depth / 2) << what;  // the body needed the cut
+      const Fit f = fit(g.pair.mesh(side), object_F, cell);
+      EXPECT_LT(f.overlap, 0.25e-3) << what << " at y " << f.y_overlap << ", z " << f.z_overlap;  // as for IFM
+      EXPECT_LT(f.gap, clearance + cell) << what;
+
+      const double h = cell / 2;
+      const ColumnGrid grid = grid_over(body.pair.mesh(side), h);
+      const DepthImage in_body = columns_on(body.pair.mesh(side), grid), in_co = columns_on(g.pair.mesh(side), grid),
+                       in_object = columns_on(object_F, grid);
+      const int reach = static_cast<int>(std::ceil((clearance + funnel) / h)) + 4;
+      // The boolean collapses sliver edges below 20 µm (solid_boolean.hpp): a vertex may move by that.
+      const double tol = 2e-5;
+      int untouched = 0, near = 0;
+      double outside = 0;  // deepest material outside the body
+      for (int j = 0; j < grid.ny; ++j)
+        for (int i = 0; i < grid.nx; ++i) {
+          for (const auto& [lo, hi] : in_co.at(i, j)) {
+            double best = 1;
+            for (const auto& [blo, bhi] : in_body.at(i, j)) best = std::min(best, std::max({0.0, blo - lo, hi - bhi}));
+            outside = std::max(outside, best);
+          }
+          bool object_near = false;
+          for (int dj = -reach; dj <= reach && !object_near; ++dj)
+            for (int di = -reach; di <= reach && !object_near; ++di) {
+              const int ii = i + di, jj = j + dj;
+              object_near = ii >= 0 && jj >= 0 && ii < grid.nx && jj < grid.ny && !in_object.at(ii, jj).empty();
+            }
+          if (object_near) {
+            ++near;
+            continue;
+          }
+          ++untouched;
+          const auto &a = in_body.at(i, j), &b = in_co.at(i, j);
+          ASSERT_EQ(a.size(), b.size()) << what << " at y " << grid.x(i) << ", z " << grid.y(j);
+          for (std::size_t q = 0; q < a.size(); ++q) {
+            EXPECT_NEAR(a[q].first, b[q].first, tol) << what << " at y " << grid.x(i) << ", z " << grid.y(j);
+            EXPECT_NEAR(a[q].second, b[q].second, tol) << what << " at y " << grid.x(i) << ", z " << grid.y(j);
+          }
+        }
+      EXPECT_LT(outside, tol) << what << ": material outside the body";
+      EXPECT_GT(near, 0) << what;
+      EXPECT_GT(untouched, 0) << what;
+    }
+  }
+}
+
+// One design space: the body's parameters (fingers.pfo) and the imprint's (fingers.ifm, with the
+// scenario's bounds), each part held by `fixed` from the scenario; a name in both is refused, as
+// is a scenario without a PFO script.
+TEST(PfoIfm, ParametersAreTheBodysAndTheImprintsWithTheScenariosBoundsAndFixes) {
+  Case u = setup(test::scenario("bracket"), "pfo-ifm");
+  std::vector<std::string> names;
+  for (const ParamSpec& p : u.method.params) names.push_back(p.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"diameter", "width", "cutwidth", "cutdepth", "cutangle", "depth", "clearance",
+                                              "funnel_angle", "funnel_width", "smoothing", "cut_left", "cut_right"}));
+  EXPECT_EQ(u.method.params[5].max, 2.0);  // the scenario's bound on the imprint depth
+
+  u.s.fingers.pfo->params[0] = {"diameter", "mm", 8, 8, 8, true};                // the body held
+  u.s.fingers.ifm.params.push_back({"funnel_width", "mm", 0, 0, 0, true});      // no funnel, held
+  const FingerMethod held = load_finger_method(Registry::global(), u.s, "pfo-ifm");
+  EXPECT_TRUE(held.params[0].fixed);
+  EXPECT_TRUE(held.params[8].fixed);
+  const GeneratedFingers g = generate_fingers(held, u.s, u.object, {{"depth", 0.5}, {"cutdepth", 3}});
+  EXPECT_NEAR(bounding_box(g.pair.left).size().x(), 0.008, 1e-4);  // the held diameter reached the script
+  EXPECT_EQ(g.pair.params.at("funnel_width"), 0.0);
+  EXPECT_EQ(g.pair.params.at("depth"), 0.5);
+  EXPECT_THROW(generate_fingers(held, u.s, u.object, {{"diameter", 10}}), InvalidDesign);
+  EXPECT_THROW(generate_fingers(held, u.s, u.object, {{"funnel_width", 1}}), InvalidDesign);
+
+  u.s.fingers.pfo->params.push_back({"depth", "mm", 1, 0, 2, false});
+  try {
+    load_finger_method(Registry::global(), u.s, "pfo-ifm");
+    FAIL() << "a parameter name in both parts was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'depth' is also a parameter of the imprint"), std::string::npos) << e.what();
+  }
+  u.s.fingers.pfo.reset();
+  EXPECT_THROW(load_finger_method(Registry::global(), u.s, "pfo-ifm"), InputError);
 }

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include "fingerforge/depth_image.hpp"
+#include "fingerforge/fingers_api.hpp"
 
 namespace ff::ifm {
 
@@ -25,6 +27,64 @@ HeightFieldSolid base_height_field(const FingerShape& shape, double cell_m) {
         h.front[h.index(j, k)] = -r + half;
         h.back[h.index(j, k)] = -r - half;
       }
+    }
+  }
+  return h;
+}
+
+HeightFieldSolid height_field_of_mesh(const TriMesh& finger_F, double cell_m) {
+  const Aabb b = bounding_box(finger_F);
+  HeightFieldSolid h;
+  // Nodes `cell_m` apart, the first and last beyond the outline (empty). The grid is offset from
+  // the outline by a fraction of a node so that no node line lies in one of the mesh's own
+  // axis-aligned faces (a block's side, the tip plane): the imprint's solid is later intersected
+  // with the mesh, and faces that coincide only make slivers there.
+  const double offset = 0.63 * cell_m;
+  h.dy = h.dz = cell_m;
+  h.ny = static_cast<int>(std::floor((b.size().y() + offset) / cell_m)) + 2;  // the last node past the outline
+  h.nz = static_cast<int>(std::floor((b.size().z() + offset) / cell_m)) + 2;
+  h.y0 = b.min.y() - offset;
+  h.z0 = b.min.z() - offset;
+  // columns along x_F: the depth image's viewing axis is its z, so view the mesh as (y, z, x)
+  TriMesh m = finger_F;
+  for (Vec3& p : m.vertices) p = Vec3(p.y(), p.z(), p.x());
+  ColumnGrid g;
+  g.dx = h.dy;
+  g.dy = h.dz;
+  g.nx = h.ny;
+  g.ny = h.nz;
+  g.x0 = h.y0;
+  g.y0 = h.z0;
+  const DepthImage image = layered_depth_image(m, g);
+  const std::size_t n_nodes = static_cast<std::size_t>(h.ny) * h.nz;
+  h.front.assign(n_nodes, 0.0);
+  h.back.assign(n_nodes, 0.0);
+  h.material.assign(n_nodes, 0);
+  // Empty nodes take the extent of the nearest node with material (breadth first from all of
+  // them at once, over the four neighbours).
+  std::vector<int> queue;
+  for (int k = 0; k < h.nz; ++k)
+    for (int j = 0; j < h.ny; ++j) {
+      const auto& in = image.at(j, k);
+      if (in.empty()) continue;
+      const int n = h.index(j, k);
+      h.front[n] = in.back().second;
+      h.back[n] = in.front().first;
+      h.material[n] = 1;
+      queue.push_back(n);
+    }
+  if (queue.empty()) throw InvalidDesign("the finger's mesh has no material on any line along its closing axis");
+  std::vector<char> reached = h.material;
+  for (std::size_t q = 0; q < queue.size(); ++q) {
+    const int n = queue[q], j = n % h.ny, k = n / h.ny;
+    const int next[4][2] = {{j - 1, k}, {j + 1, k}, {j, k - 1}, {j, k + 1}};
+    for (const auto& [jj, kk] : next) {
+      if (jj < 0 || kk < 0 || jj >= h.ny || kk >= h.nz || reached[h.index(jj, kk)]) continue;
+      const int m2 = h.index(jj, kk);
+      reached[m2] = 1;
+      h.front[m2] = h.front[n];
+      h.back[m2] = h.back[n];
+      queue.push_back(m2);
     }
   }
   return h;

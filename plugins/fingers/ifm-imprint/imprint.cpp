@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/finger_design.hpp"
 
 namespace ff::ifm {
 namespace {
@@ -73,6 +74,7 @@ double first_contact(const ObjectColumns& cols, const HeightFieldSolid& base) {
   double u = kInf;
   for (int k = 0; k < base.nz; ++k)
     for (int j = 0; j < base.ny; ++j) {
+      if (base.empty(base.index(j, k))) continue;
       const double front = base.front[base.index(j, k)];
       for (const auto& [a, b] : cols.at(j, k))
         if (a >= front) u = std::min(u, a - front);  // an interval ahead of the face
@@ -116,6 +118,8 @@ HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols
   for (int k = 0; k < base.nz; ++k)
     for (int j = 0; j < base.ny; ++j) {
       const int n = base.index(j, k);
+      // An empty node (no material, the field of a drawn body) is cut as its nearest node with
+      // material would be, so that the cut reaches past the body's outline between nodes.
       if (p.front_cut) depth[n] = std::max(0.0, base.front[n] - Af.at(j + M, k + M));
       out.back[n] = std::max(base.back[n], -Bc.at(j + M, k + M));
     }
@@ -141,6 +145,7 @@ HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols
     for (int j = 0; j < base.ny; ++j) {
       const int n = base.index(j, k);
       out.front[n] = base.front[n] - depth[n];
+      if (base.empty(n)) continue;  // no material: no wall to keep
       const double t0 = base.front[n] - base.back[n];
       if (base.on_rim(j, k) && t0 == 0) {  // a round finger's rim line: no material to cut
         out.front[n] = out.back[n] = base.back[n];
@@ -160,6 +165,65 @@ HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols
         out.front[n] = std::max(out.front[n], out.back[n] + std::min(1e-5, t0 / 2));
       }
     }
+  return out;
+}
+
+std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
+  std::vector<ParamSpec> d{
+      {"depth", "mm", 1.0, 0.0, 5.0, false},             // closing past first contact
+      {"clearance", "mm", 0.2, 0.0, 2.0, false},         // object grown by this before cutting
+      {"funnel_angle", "deg", 45.0, 10.0, 90.0, false},  // funnel wall from the face plane; 90: none
+      {"funnel_width", "mm", 1.0, 0.0, 5.0, false},      // how far the funnel reaches around the imprint
+      {"smoothing", "mm", 0.0, 0.0, 3.0, false},         // box-filter radius on the cut depth
+      {"cut_left", "", 1.0, 0.0, 1.0, true},             // 1: the left finger gets a cut-out
+      {"cut_right", "", 1.0, 0.0, 1.0, true},
+  };
+  return apply_overrides(d, s.fingers.ifm.params, s.file.string() + ": fingers.ifm.parameters");
+}
+
+ImprintedPair imprint_pair(const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
+                           const HeightFieldSolid& base_right, const ParamValues& v) {
+  ImprintParams p;
+  p.depth_m = v.at("depth") * 1e-3;
+  p.clearance_m = v.at("clearance") * 1e-3;
+  p.funnel_angle_rad = v.at("funnel_angle") * std::numbers::pi / 180;
+  p.funnel_width_m = v.at("funnel_width") * 1e-3;
+  p.smoothing_m = v.at("smoothing") * 1e-3;
+  p.min_wall_m = s.fingers.min_wall_m;
+  struct Finger {
+    Side side;
+    const HeightFieldSolid* base;
+    ObjectColumns cols;
+    double contact = 0;
+  };
+  Finger fingers[2] = {{Side::Left, &base_left, {}, 0}, {Side::Right, &base_right, {}, 0}};
+  const Pose X_TO = s.X_OT_nominal.inverse();
+  for (Finger& f : fingers) {
+    const int margin = static_cast<int>(std::ceil((p.clearance_m + p.funnel_width_m) / std::min(f.base->dy, f.base->dz))) + 1;
+    TriMesh obj = object;
+    transform(obj, X_TF_open(s, f.side).inverse() * X_TO);
+    f.cols = object_columns(obj, *f.base, margin);
+    f.contact = first_contact(f.cols, *f.base);
+    if (!std::isfinite(f.contact))
+      throw InvalidDesign(std::string("at the imprint pose (the nominal grasp) the ") + to_string(f.side) +
+                          " finger closes on nothing: no part of the object lies ahead of its face");
+  }
+  // Coupled fingers close together: centre the object between them so both touch at the same
+  // travel, then close `depth` further.
+  const double centre = 0.5 * (fingers[0].contact + fingers[1].contact);
+  const double travel = centre + p.depth_m;
+  if (travel > s.gripper.stroke_m / 2 + 1e-9)
+    throw InvalidDesign("the imprint pose needs " + std::to_string(travel * 2e3) + " mm of stroke; the gripper has " +
+                        std::to_string(s.gripper.stroke_m * 1e3) + " mm");
+  ImprintedPair out;
+  out.closed_travel_m = travel;
+  out.closed_shift_x_T_m = centre - fingers[0].contact;  // the left finger's +x_F is +x_T
+  for (Finger& f : fingers) {
+    ImprintParams pf = p;
+    pf.front_cut = v.at(f.side == Side::Left ? "cut_left" : "cut_right") >= 0.5;
+    (f.side == Side::Left ? out.left : out.right) =
+        imprint(*f.base, f.cols, centre - f.contact, travel, pf, to_string(f.side));
+  }
   return out;
 }
 

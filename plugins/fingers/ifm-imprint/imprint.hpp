@@ -14,6 +14,7 @@
 #include <string>
 
 #include "fingerforge/depth_image.hpp"
+#include "fingerforge/fingers_api.hpp"
 #include "height_field_solid.hpp"
 
 namespace ff::ifm {
@@ -48,5 +49,21 @@ double first_contact(const ObjectColumns& cols, const HeightFieldSolid& base);
 /// Throws InvalidDesign when a wall thinner than min_wall would remain.
 HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols, double shift_m, double travel_m,
                          const ImprintParams& p, const std::string& finger_name);
+
+/// The parameters of the imprint (depth, clearance, funnel, smoothing, which fingers are cut)
+/// with the scenario's fingers.ifm.parameters applied: what every imprinting generator offers.
+std::vector<ParamSpec> imprint_parameters(const Scenario& s);
+
+/// Both fingers imprinted at the imprint pose: the object at the nominal grasp, centred between
+/// the coupled fingers so that both touch at the same travel, then closed `depth` further.
+struct ImprintedPair {
+  HeightFieldSolid left, right;
+  double closed_travel_m = 0;     ///< open → imprint pose, per finger
+  double closed_shift_x_T_m = 0;  ///< the object's shift along x_T that centres it
+};
+/// `values` holds imprint_parameters' values. Throws InvalidDesign when a finger closes on
+/// nothing, the pose needs more stroke than the gripper has, or a wall would be too thin.
+ImprintedPair imprint_pair(const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
+                           const HeightFieldSolid& base_right, const ParamValues& values);
 
 }  // namespace ff::ifm

@@ -7,9 +7,8 @@
 // Renders are cached by a hash of script text, definitions and OpenSCAD version.
 #include "fingerforge/error.hpp"
 #include "fingerforge/fingers_api.hpp"
-#include "fingerforge/mesh_io.hpp"
 #include "fingerforge/plugin_api.hpp"
-#include "fingerforge/scad.hpp"
+#include "pfo_render.hpp"
 
 namespace {
 
@@ -24,21 +23,8 @@ class PfoOpenscad final : public ff::FingerGenerator {
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::PfoSpec& pfo = *req.scenario->fingers.pfo;
     ff::FingerPair pair;
-    for (ff::Side side : {ff::Side::Left, ff::Side::Right}) {
-      std::map<std::string, std::string> defines;
-      for (const auto& [k, v] : req.values) defines[k] = ff::scad_number(v);
-      defines["finger"] = ff::scad_string(ff::to_string(side));
-      ff::TriMesh mesh;
-      try {
-        mesh = ff::read_mesh(ff::render_scad_expr(pfo.script, defines, pfo.timeout_s)).mesh;
-      } catch (const ff::InputError& e) {
-        throw ff::InvalidDesign(pfo.script.string() + " (" + ff::to_string(side) + " finger) gave no valid mesh: " + e.what());
-      } catch (const ff::RuntimeError& e) {
-        throw ff::InvalidDesign(std::string(ff::to_string(side)) + " finger: " + e.what());
-      }
-      if (mesh.empty()) throw ff::InvalidDesign(pfo.script.string() + ": the " + ff::to_string(side) + " finger is empty");
-      (side == ff::Side::Left ? pair.left : pair.right) = std::move(mesh);
-    }
+    pair.left = ff::pfo::render_finger(pfo, req.values, ff::Side::Left);
+    pair.right = ff::pfo::render_finger(pfo, req.values, ff::Side::Right);
     return pair;
   }
 };

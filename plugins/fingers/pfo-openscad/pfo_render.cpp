@@ -1,0 +1,24 @@
+#include "pfo_render.hpp"
+
+#include "fingerforge/mesh_io.hpp"
+#include "fingerforge/scad.hpp"
+
+namespace ff::pfo {
+
+TriMesh render_finger(const PfoSpec& pfo, const ParamValues& values, Side side) {
+  std::map<std::string, std::string> defines;
+  for (const auto& [k, v] : values) defines[k] = scad_number(v);
+  defines["finger"] = scad_string(to_string(side));
+  TriMesh mesh;
+  try {
+    mesh = read_mesh(render_scad_expr(pfo.script, defines, pfo.timeout_s)).mesh;
+  } catch (const InputError& e) {
+    throw InvalidDesign(pfo.script.string() + " (" + to_string(side) + " finger) gave no valid mesh: " + e.what());
+  } catch (const RuntimeError& e) {
+    throw InvalidDesign(std::string(to_string(side)) + " finger: " + e.what());
+  }
+  if (mesh.empty()) throw InvalidDesign(pfo.script.string() + ": the " + to_string(side) + " finger is empty");
+  return mesh;
+}
+
+}  // namespace ff::pfo
