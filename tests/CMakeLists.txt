@@ -68,7 +68,7 @@ add_dependencies(fingers_tests ff-fingers-pfo-openscad ff-fingers-ifm-imprint ff
 ff_test(fault_tests integration integration/fault_test.cpp)
 add_dependencies(fault_tests fingerforge-cli fault-engine-nan fault-engine-throw fault-engine-restless ff-fingers-ifm-imprint)
 ff_test(integration_tests integration integration/cli_test.cpp)
-add_dependencies(integration_tests fingerforge-cli ff-engine-ode ff-engine-bullet ff-engine-simbody ff-fingers-pfo-openscad ff-fingers-ifm-imprint ff-optimizer-nlopt)
+add_dependencies(integration_tests fingerforge-cli ff-engine-ode ff-engine-bullet ff-engine-simbody ff-fingers-pfo-openscad ff-fingers-ifm-imprint ff-fingers-pfo-ifm ff-optimizer-nlopt)
 # MPI and job arrays: mpirun on loopback against the threaded run (needs the program's MPI build)
 ff_test(distributed_tests integration integration/distributed_test.cpp)
 add_dependencies(distributed_tests fingerforge-cli ff-engine-ode ff-fingers-pfo-openscad ff-optimizer-nlopt)

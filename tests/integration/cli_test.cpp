@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <memory>
 
 #include <signal.h>
@@ -215,13 +216,14 @@ TEST(Cli, SimulateBadOffsetAndUnknownEngine) {
   EXPECT_NE(s.err.find("bogus"), std::string::npos) << s.err;
 }
 
-TEST(Cli, FingersWritesPrintableStlAndJsonForBothMethods) {
-  for (const char* method : {"pfo", "ifm"}) {
+TEST(Cli, FingersWritesPrintableStlAndJsonForEveryMethod) {
+  const std::map<std::string, std::string> plugin{{"pfo", "pfo-openscad"}, {"ifm", "ifm-imprint"}, {"pfo-ifm", "pfo-ifm"}};
+  for (const auto& [method, plugin_name] : plugin) {
     ff::test::TempDir dir;
     const CliRun r = run("fingers " + scen("bracket") + " --method " + method + " -o " + dir.path().string() + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    EXPECT_EQ(j["method"], std::string(method) == "pfo" ? "pfo-openscad" : "ifm-imprint");
+    EXPECT_EQ(j["method"], plugin_name);
     for (const char* side : {"left", "right"}) {
       const auto& f = j["fingers"][side];
       EXPECT_TRUE(f["closed"].get<bool>());
