@@ -11,6 +11,7 @@
 #pragma once
 #include <vector>
 
+#include "fingerforge/depth_image.hpp"
 #include "fingerforge/mesh.hpp"
 #include "fingerforge/scenario.hpp"
 
@@ -37,6 +38,10 @@ struct HeightFieldSolid {
 /// The base shape sampled at (at most) `cell_m` spacing: a block is flat front and back; a
 /// round finger (axis along z, touching x = 0) has front and back on its circle.
 HeightFieldSolid base_height_field(const FingerShape& shape, double cell_m);
+
+/// A mesh in the finger frame seen along x_F, one column per node of `h` and `margin` more
+/// nodes on every side: image x = y_F, image y = z_F, depth = x_F.
+DepthImage columns_along_x(const TriMesh& mesh_F, const HeightFieldSolid& h, int margin);
 
 /// A closed finger mesh (finger frame) sampled along x_F at `cell_m` spacing over its (y, z)
 /// outline, with a node beyond it on every side: per node the extent [back, front] of the

@@ -55,17 +55,8 @@ Grid erode(const Grid& in, double dy, double dz, double radius, Profile profile)
 }  // namespace
 
 ObjectColumns object_columns(const TriMesh& object_F, const HeightFieldSolid& base, int margin) {
-  TriMesh m = object_F;
-  for (Vec3& p : m.vertices) p = Vec3(p.y(), p.z(), p.x());
-  ColumnGrid g;
-  g.dx = base.dy;
-  g.dy = base.dz;
-  g.nx = base.ny + 2 * margin;
-  g.ny = base.nz + 2 * margin;
-  g.x0 = base.y0 - margin * base.dy;
-  g.y0 = base.z0 - margin * base.dz;
   ObjectColumns c;
-  c.image = layered_depth_image(m, g);
+  c.image = columns_along_x(object_F, base, margin);
   c.margin = margin;
   return c;
 }
