@@ -84,7 +84,7 @@ Command add_compare_command(CLI::App& app) {
             // against its own nominal grasp
             const std::vector<AlignmentReading> readings = s.alignment.readings();
             for (const std::string& name : names) {
-              auto engine = Registry::global().create<Engine>(PluginKind::Engine, name);
+              auto engine = Registry::global().create<Engine>(name);
               // Settings belong to the engine that the scenario configures; others run with defaults.
               const auto settings = name == s.engine.name ? session.engine_settings : std::map<std::string, std::string>{};
               const GraspSimulator sim(*engine, session.model, settings);

@@ -106,7 +106,7 @@ int run(DesignOptions o) {
   settings.x_tolerance = s.optimizer.tolerance;
   settings.seed = session.seed;
   settings.threads = session.threads;
-  const auto optimizer = Registry::global().create<Optimizer>(PluginKind::Optimizer, optimizer_name);
+  const auto optimizer = Registry::global().create<Optimizer>(optimizer_name);
   {
     const auto algs = optimizer->algorithms();
     if (std::find(algs.begin(), algs.end(), settings.algorithm) == algs.end()) {

@@ -71,7 +71,7 @@ Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)),
       throw InputError("--engine-set '" + kv + "': key=value expected");
     engine_settings[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
+  engine = Registry::global().create<Engine>(engine_name);
   threads = o.threads;
   seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
   choice = choose_fingers(o, scenario, object);

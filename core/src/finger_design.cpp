@@ -85,7 +85,7 @@ ParamValues parse_param_terms(const std::vector<std::string>& terms) {
 FingerMethod load_finger_method(const Registry& registry, const Scenario& s, const std::string& method) {
   FingerMethod m;
   m.plugin = finger_plugin_name(method);
-  m.generator = registry.create<FingerGenerator>(PluginKind::Fingers, m.plugin);
+  m.generator = registry.create<FingerGenerator>(m.plugin);
   m.params = m.generator->parameters(s);
   return m;
 }

@@ -75,7 +75,7 @@ int bench_grasps(int repeats) {
       }
       const auto model = std::make_shared<const GraspModel>(compile_model(s, fingers, &object));
       for (const std::string& engine_name : bench_engines()) {
-        const auto engine = Registry::global().create<Engine>(PluginKind::Engine, engine_name);
+        const auto engine = Registry::global().create<Engine>(engine_name);
         const GraspSimulator sim(*engine, model, engine_name == s.engine.name ? s.engine.settings : std::map<std::string, std::string>{});
         sim.nominal_record();  // settle and nominal once, as every batch does
         std::vector<double> wall;
@@ -137,7 +137,7 @@ int bench_perturbed(int n) {
     std::vector<Pose> grasps;
     for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
     for (const std::string& e : bench_engines()) {
-      const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+      const auto engine = Registry::global().create<Engine>(e);
       const GraspSimulator sim = make_sim(*engine, s, object, true);
       sim.nominal_record();
       std::vector<double> wall;
@@ -239,7 +239,7 @@ int bench_overhead(int repeats) {
     const Scenario s = load_scenario(scenario_file(name));
     const TriMesh object = load_solid(s.object.mesh, "object");
     for (const std::string& e : bench_engines()) {
-      const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+      const auto engine = Registry::global().create<Engine>(e);
       const RecordingEngine recorder(*engine);
       const GraspSimulator sim = make_sim(recorder, s, object, false);
       sim.nominal_record();  // the settled pose, cached: not part of a grasp
@@ -267,7 +267,7 @@ int bench_bare(int n) {
   Scenario s = load_scenario(scenario_file("bracket"));
   const TriMesh object = load_solid(s.object.mesh, "object");
   s.quality.evaluation.grasps = n;
-  const auto engine = Registry::global().create<Engine>(PluginKind::Engine, "ode");
+  const auto engine = Registry::global().create<Engine>("ode");
   const GraspSimulator sim = make_sim(*engine, s, object, true);
   sim.nominal_record();
   // the same with ODE's contacts found afresh at every step instead of carried with the bodies
@@ -313,7 +313,7 @@ int bench_parallel(int n) {
   for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
   std::printf("%-6s %8s %10s %10s %8s %10s\n", "engine", "grasps", "1T_s", "2T_s", "speedup", "identical");
   for (const std::string& e : bench_engines()) {
-    const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+    const auto engine = Registry::global().create<Engine>(e);
     const GraspSimulator sim = make_sim(*engine, s, object, false);
     sim.nominal_record();
     auto t0 = Clock::now();
@@ -337,7 +337,7 @@ int bench_meshsize(int repeats) {
   Scenario s = load_scenario(scenario_file("cube"));
   std::printf("%-6s %10s %12s %10s\n", "engine", "triangles", "compile_ms", "grasp_ms");
   for (const std::string& e : bench_engines()) {
-    const auto engine = Registry::global().create<Engine>(PluginKind::Engine, e);
+    const auto engine = Registry::global().create<Engine>(e);
     for (int tris : {1000, 10000, 100000}) {
       TriMesh obj = sphere(0.015, tris);
       Pose X = Pose::Identity();

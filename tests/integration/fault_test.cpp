@@ -47,7 +47,7 @@ TEST_P(FaultEngine, EveryGraspIsASimulationFailureAndTheBatchCompletes) {
   const auto& [name, expected_reason] = GetParam();
   Registry reg;
   reg.scan({FF_FAULT_PLUGIN_DIR});
-  auto engine = reg.create<Engine>(PluginKind::Engine, name);
+  auto engine = reg.create<Engine>(name);
   const Scenario s = load_scenario(test::scenario("cube"));
   const auto model = std::make_shared<const GraspModel>(compile_model(s, base_fingers(s)));
   const GraspSimulator sim(*engine, model, {});

@@ -31,7 +31,7 @@ class EngineTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
-    engine_ = Registry::global().create<Engine>(PluginKind::Engine, GetParam());
+    engine_ = Registry::global().create<Engine>(GetParam());
   }
   GraspSimulator simulator(const Scenario& s, FingerPair f) const {
     return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);

@@ -14,7 +14,7 @@ using namespace ff;
 
 namespace {
 
-PluginPtr<Optimizer> nlopt_plugin() { return Registry::global().create<Optimizer>(PluginKind::Optimizer, "nlopt"); }
+PluginPtr<Optimizer> nlopt_plugin() { return Registry::global().create<Optimizer>("nlopt"); }
 
 // A smooth bump with its maximum 1 at (0.3, 0.7).
 double bump(const std::vector<double>& x) { return std::exp(-8 * (std::pow(x[0] - 0.3, 2) + std::pow(x[1] - 0.7, 2))); }

@@ -4,7 +4,9 @@
 
 #include <fstream>
 
+#include "fingerforge/engine_api.hpp"
 #include "fingerforge/error.hpp"
+#include "fingerforge/fingers_api.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;
@@ -85,4 +87,19 @@ TEST(Registry, UnknownNameListsKnownOnes) {
 TEST(Registry, BuildTreeEnginesAreFound) {
   const Registry& r = Registry::global();
   EXPECT_NE(r.find(PluginKind::Engine, "ode"), nullptr);
+}
+
+// A plugin is created only as the interface of its own kind: asking for an engine by the name of
+// a fingers plugin finds no engine (and lists the engines) instead of casting one kind to another.
+TEST(Registry, CreateFindsThePluginOfTheInterfacesKindOnly) {
+  const Registry& r = Registry::global();
+  ASSERT_NE(r.find(PluginKind::Fingers, "ifm-imprint"), nullptr);
+  try {
+    r.create<Engine>("ifm-imprint");
+    FAIL() << "a fingers plugin was created as an engine";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ode"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(r.create<FingerGenerator>("ifm-imprint").get(), nullptr);
+  EXPECT_NE(r.create<Engine>("ode").get(), nullptr);
 }

@@ -28,6 +28,28 @@ struct PluginRefusal {
   std::string reason;
 };
 
+class Engine;
+class FingerGenerator;
+class Optimizer;
+
+/// The kind of plugin that implements interface T: a plugin is only ever created as the
+/// interface of its own kind (no other T compiles), so a fingers plugin can never be cast to an
+/// Engine. The interfaces: engine_api.hpp, fingers_api.hpp, optimizer_api.hpp.
+template <class T>
+struct PluginInterface;  // undefined: T is not a plugin interface
+template <>
+struct PluginInterface<Engine> {
+  static constexpr PluginKind kind = PluginKind::Engine;
+};
+template <>
+struct PluginInterface<FingerGenerator> {
+  static constexpr PluginKind kind = PluginKind::Fingers;
+};
+template <>
+struct PluginInterface<Optimizer> {
+  static constexpr PluginKind kind = PluginKind::Optimizer;
+};
+
 /// An instance created by a plugin, destroyed by the same plugin.
 template <class T>
 using PluginPtr = std::unique_ptr<T, void (*)(void*)>;
@@ -56,10 +78,11 @@ class Registry {
   const PluginInfo& require(PluginKind kind, const std::string& name) const;
   std::vector<std::string> names(PluginKind kind) const;
 
-  /// Creates an instance of the named plugin; T must be the kind's interface.
+  /// Creates an instance of the plugin of T's kind with that name (an InputError listing the
+  /// known names of the kind when there is none).
   template <class T>
-  PluginPtr<T> create(PluginKind kind, const std::string& name) const {
-    const PluginInfo& info = require(kind, name);
+  PluginPtr<T> create(const std::string& name) const {
+    const PluginInfo& info = require(PluginInterface<T>::kind, name);
     return PluginPtr<T>(static_cast<T*>(info.descriptor->create()), info.descriptor->destroy);
   }
 
