@@ -2,9 +2,16 @@
 // with an InputError naming the file (and line, for text), never a crash.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <vector>
 
 #include "fingerforge/error.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -178,9 +185,64 @@ TEST(MeshIo, MissingFileRefused) {
   EXPECT_THROW(read_mesh("/nonexistent/fingerforge/x.stl"), InputError);
 }
 
-TEST(MeshIo, AtomicWriteLeavesNothingOnFailure) {
-  EXPECT_THROW(write_stl("/nonexistent-dir/x.stl", cube_10mm()), RuntimeError);
-  EXPECT_FALSE(std::filesystem::exists("/nonexistent-dir"));
+namespace {
+std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+// What a failed write may leave in a folder: nothing but the files that were there before.
+std::vector<std::string> entries(const std::filesystem::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+TriMesh many_triangles() {
+  TriMesh m;
+  for (int i = 0; i < 200; ++i) append(m, make_box_mesh(Vec3(0.001, 0.001, 0.001), Pose(Eigen::Translation3d(0.003 * i, 0, 0))));
+  return m;
+}
+}  // namespace
+
+// An output is either complete or absent; an older file of that name survives a failed write.
+// The write fails part-way (the file-size limit below what the STL needs: the "disk full" case)
+// and at the rename (the target is a folder); a folder that does not exist is not created.
+TEST(MeshIo, AtomicWriteLeavesTheOldFileAndNoPartOnFailure) {
+  test::TempDir dir;
+  test::write_text(dir / "x.stl", "old content");
+  const TriMesh big = many_triangles();  // 2400 triangles: 120 kB
+  {
+    struct rlimit before {};
+    ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &before), 0);
+    struct rlimit small = before;
+    small.rlim_cur = 4096;
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // a failing write(), not a signal
+    ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+    bool threw = false;
+    try {
+      write_stl(dir / "x.stl", big);
+    } catch (const RuntimeError& e) {
+      threw = true;
+      EXPECT_NE(std::string(e.what()).find("x.stl"), std::string::npos) << e.what();
+    }
+    setrlimit(RLIMIT_FSIZE, &before);
+    std::signal(SIGXFSZ, old_handler);
+    EXPECT_TRUE(threw) << "a write past the file-size limit reported success";
+  }
+  EXPECT_EQ(read_all(dir / "x.stl"), "old content");
+  EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"x.stl"}));
+
+  std::filesystem::create_directories(dir / "y.stl" / "inside");
+  EXPECT_THROW(write_stl(dir / "y.stl", big), RuntimeError);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "y.stl" / "inside"));
+  EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"x.stl", "y.stl"}));
+
+  EXPECT_THROW(write_stl(dir / "missing" / "x.stl", big), RuntimeError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
+
+  write_stl(dir / "x.stl", big);  // and when it works, the new file replaces the old one whole
+  EXPECT_EQ(read_all(dir / "x.stl").size(), 84 + 50 * big.triangles.size());
+  EXPECT_EQ(entries(dir.path()), (std::vector<std::string>{"x.stl", "y.stl"}));
 }
 
 TEST(MeshIo, RandomBytesNeverCrash) {
