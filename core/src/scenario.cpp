@@ -184,6 +184,242 @@ void read_urdf(Fields& gf, GripperSpec& g) {
     g.finger_mass_kg = link->inertial->mass;
 }
 
+// object: the part to grasp: its mesh, mass and pose on the fixture
+void read_object(Fields& f, Scenario& s, const std::filesystem::path& dir) {
+  s.object.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
+  s.object.mass_kg = f.number_in("mass_g", 0, 1e6, std::nullopt, true) * kGToKg;
+  if (f.has("pose")) s.object.X_WO = read_pose(f.map("pose"));
+  f.finish({"pose"});
+}
+
+// fixture: what the part sits on (none: the ground plane)
+void read_fixture(Fields& f, Scenario& s, const std::filesystem::path& dir) {
+  s.fixture.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
+  if (f.has("pose")) s.fixture.X_WF = read_pose(f.map("pose"));
+  f.finish({"pose"});
+}
+
+// material: friction and restitution of the pairs that touch
+void read_material(Fields& f, Scenario& s, const std::filesystem::path&) {
+  s.material.mu_finger_object = f.number_in("friction_finger_object", 0, 10, 0.4);
+  s.material.mu_object_fixture = f.number_in("friction_object_fixture", 0, 10, s.material.mu_finger_object);
+  s.material.mu_other = f.number_in("friction_other", 0, 10, s.material.mu_object_fixture);
+  s.material.restitution = f.number_in("restitution", 0, 1, 0.0);
+  f.finish();
+}
+
+// gripper: the gripper model (URDF), its stroke and force, and optionally the real gripper it is
+void read_gripper(Fields& f, Scenario& s, const std::filesystem::path& dir) {
+  s.gripper.urdf = relative_file(f, "urdf", dir, {".urdf"});
+  read_urdf(f, s.gripper);
+  if (f.has("stroke_mm")) s.gripper.stroke_m = f.number_in("stroke_mm", 0, 1000, std::nullopt, true) * kMmToM;
+  else f.node("stroke_mm", false);
+  if (f.has("force_n")) s.gripper.force_N = f.number_in("force_n", 0, 100000, std::nullopt, true);
+  else f.node("force_n", false);
+  if (f.has("finger_mass_g")) s.gripper.finger_mass_kg = f.number_in("finger_mass_g", 0, 1e5, std::nullopt, true) * kGToKg;
+  else f.node("finger_mass_g", false);
+  s.gripper.closed_gap_m = f.number_in("closed_gap_mm", 0, 1000, 0.0) * kMmToM;
+  if (f.has("preset")) {
+    // The real gripper the fingers are made for: its mounting interface goes onto the printed
+    // fingers, and the stroke and force asked for here must be ones it has.
+    const std::filesystem::path file = relative_file(f, "preset", dir, {".yaml"});
+    s.gripper.preset = std::make_shared<const GripperPreset>(load_gripper_preset(file));
+    const GripperPreset& p = *s.gripper.preset;
+    auto num = [](double v) {
+      std::ostringstream o;
+      o << v;
+      return o.str();
+    };
+    if (s.gripper.stroke_m > p.stroke_m * (1 + 1e-9))
+      f.fail_key("stroke_mm", num(s.gripper.stroke_m * kMToMm) + " mm is more than the stroke of " + p.name + " (" +
+                                  num(p.stroke_m * kMToMm) + " mm)");
+    if (s.gripper.force_N < p.force_min_N * (1 - 1e-9) || s.gripper.force_N > p.force_max_N * (1 + 1e-9))
+      f.fail_key("force_n", num(s.gripper.force_N) + " N is outside the grip force range of " + p.name + " (" +
+                                num(p.force_min_N) + "–" + num(p.force_max_N) + " N)");
+  }
+  f.finish();
+}
+
+// fingers: the base shapes, the TCP depth, the method and its sections
+void read_fingers(Fields& f, Scenario& s, const std::filesystem::path& dir) {
+  Fields base = f.map("base");
+  s.fingers.left = read_shape(base.map("left"));
+  s.fingers.right = read_shape(base.map("right"));
+  base.finish();
+  s.fingers.tcp_depth_m = f.number_in("tcp_depth_mm", 0, 1000, 10.0) * kMmToM;
+  s.fingers.method = f.string("method", "pfo");
+  s.fingers.min_wall_m = f.number_in("min_wall_mm", 0.1, 100, 1.0) * kMmToM;
+  if (f.has("pfo")) {
+    Fields pf = f.map("pfo");
+    PfoSpec pfo;
+    pfo.script = relative_file(pf, "script", dir, {".scad"});
+    pfo.params = read_params(pf.map("parameters"));
+    pfo.timeout_s = pf.number_in("timeout_s", 1, 3600, 120.0);
+    pf.finish();
+    s.fingers.pfo = pfo;
+  } else {
+    f.node("pfo", false);
+  }
+  if (f.has("ifm")) {
+    Fields inf = f.map("ifm");
+    s.fingers.ifm.cell_m = inf.number_in("cell_mm", 0.05, 5, 0.5) * kMmToM;
+    if (inf.has("parameters")) s.fingers.ifm.params = read_params(inf.map("parameters"));
+    else inf.node("parameters", false);
+    inf.finish();
+  } else {
+    f.node("ifm", false);
+  }
+  if (s.fingers.method == "pfo" && !s.fingers.pfo) f.fail_key("method", "method is pfo but no fingers.pfo section is given");
+  f.finish();
+}
+
+// grasp: the nominal grasp: the TCP pose in the object frame
+void read_grasp(Fields& f, Scenario& s, const std::filesystem::path&) {
+  s.X_OT_nominal = read_pose(f.map("nominal"));
+  f.finish();
+}
+
+// protocol: the timing and limits of the simulated grasp
+void read_protocol(Fields& f, Scenario& s, const std::filesystem::path&) {
+  ProtocolSpec& p = s.protocol;
+  p.time_step_s = f.number_in("time_step_ms", 0.01, 20, 1.0) * 1e-3;
+  p.settle_s = f.number_in("settle_s", 0, 10, p.settle_s);
+  p.approach_distance_m = f.number_in("approach_mm", 0, 1000, 20) * kMmToM;
+  p.approach_speed_m_s = f.number_in("approach_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+  p.close_speed_m_s = f.number_in("close_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+  p.rest_speed_m_s = f.number_in("rest_speed_mm_s", 0, 1000, 2, true) * kMmToM;
+  p.rest_timeout_s = f.number_in("rest_timeout_s", 0, 100, p.rest_timeout_s, true);
+  p.lift_distance_m = f.number_in("lift_mm", 0, 1000, 50, true) * kMmToM;
+  p.lift_speed_m_s = f.number_in("lift_speed_mm_s", 0, 10000, 100, true) * kMmToM;
+  p.hold_s = f.number_in("hold_s", 0, 100, p.hold_s);
+  p.max_penetration_m = f.number_in("max_penetration_mm", 0, 100, 5, true) * kMmToM;
+  p.max_speed_m_s = f.number_in("max_speed_m_s", 0, 1000, p.max_speed_m_s, true);
+  p.drop_distance_m = f.number_in("drop_distance_mm", 0, 1000, 10, true) * kMmToM;
+  f.finish();
+}
+
+// contact: the contact geometry of every solid (distance fields, samples)
+void read_contact(Fields& f, Scenario& s, const std::filesystem::path&) {
+  FieldSettings& c = s.contact.field;
+  c.voxel_m = f.number_in("voxel_mm", 0.02, 2, c.voxel_m * kMToMm, true) * kMmToM;
+  c.sample_spacing_m = f.number_in("sample_spacing_mm", 0.1, 10, c.sample_spacing_m * kMToMm, true) * kMmToM;
+  c.interior_band_m = f.number_in("interior_band_mm", 0.1, 50, c.interior_band_m * kMToMm, true) * kMmToM;
+  s.contact.points_per_pair = f.integer_in("points_per_pair", 1, 64, s.contact.points_per_pair);
+  f.finish();
+}
+
+// alignment: the alignment test of paper Eq. 2 and its readings
+void read_alignment(Fields& f, Scenario& s, const std::filesystem::path&) {
+  s.alignment.w_lin = f.number_in("w_lin", 0, 1e6, 1.0);
+  s.alignment.w_ang = f.number_in("w_ang", 0, 1e6, 0.25);
+  s.alignment.epsilon = f.number_in("epsilon", 0, 1e6, 1.0, true);
+  s.alignment.weights = f.choice("weights", {"paper", "code"}, "paper");
+  if (s.alignment.weights == "code" && (f.has("w_lin") || f.has("w_ang")))
+    f.fail(f.node("weights"), f.field("weights"), "'code' sets w_lin and w_ang itself (1/mm, 1/deg); remove w_lin and w_ang or the weights key");
+  if (f.has("free")) s.alignment.free = parse_free_axes(f, "free");
+  s.alignment.reference = f.choice("reference", {"grasp_point", "origin"}, "grasp_point");
+  f.finish();
+}
+
+// quality: the weights of Q, the evaluation and robustness sets, the index limits
+void read_quality(Fields& f, Scenario& s, const std::filesystem::path&) {
+  if (f.has("weights")) {
+    Fields w = f.map("weights");
+    for (const char* k : {"S", "C", "R", "A", "W", "T", "V"}) s.quality.weights[k] = w.number_in(k, 0, 1000, s.quality.weights[k]);
+    w.finish();
+  } else {
+    f.node("weights", false);
+  }
+  if (f.has("evaluation")) s.quality.evaluation = read_perturbation(f.map("evaluation"), s.quality.evaluation);
+  else f.node("evaluation", false);
+  if (f.has("robustness")) s.quality.robustness = read_perturbation(f.map("robustness"), s.quality.robustness);
+  else f.node("robustness", false);
+  s.quality.stress_limit_Pa = f.number_in("stress_limit_mpa", 0, 1e6, 25, true) * 1e6;
+  s.quality.volume_limit_m3 = f.number_in("volume_limit_cm3", 0, 1e9, 200, true) * 1e-6;
+  s.quality.coverage_radius_m = f.number_in("coverage_radius_mm", 0, 1000, 1, true) * kMmToM;
+  s.quality.coverage_angle_rad = f.number_in("coverage_angle_deg", 0, 180, 15, true) * kDegToRad;
+  f.finish();
+}
+
+// experiments: the offset sweeps of the alignment experiment
+void read_experiments(Fields& f, Scenario& s, const std::filesystem::path&) {
+  if (f.has("sweeps")) {
+    Fields sw = f.map("sweeps");
+    const std::vector<std::pair<std::string, std::string>> axes{
+        {"x_mm", "x"}, {"y_mm", "y"}, {"z_mm", "z"}, {"thx_deg", "thx"}, {"thy_deg", "thy"}, {"thz_deg", "thz"}};
+    for (const auto& [key, axis] : axes) {
+      if (!sw.has(key)) {
+        sw.node(key, false);
+        continue;
+      }
+      Fields a = sw.map(key);
+      SweepAxis ax;
+      ax.axis = axis;
+      const double to_si = axis.size() == 3 ? kDegToRad : kMmToM;
+      ax.min = a.number("min") * to_si;
+      ax.step = a.number("step") * to_si;
+      ax.max = a.number("max") * to_si;
+      if (!(ax.step > 0)) a.fail_key("step", "step must be > 0");
+      if (ax.min > ax.max) a.fail_key("min", "min is greater than max");
+      a.finish();
+      s.sweeps.push_back(ax);
+    }
+    sw.finish();
+  } else {
+    f.node("sweeps", false);
+  }
+  f.finish();
+}
+
+// engine: the physics engine and its settings
+void read_engine(Fields& f, Scenario& s, const std::filesystem::path&) {
+  s.engine.name = f.string("name", "ode");
+  if (f.has("settings")) {
+    const YAML::Node set = f.node("settings");
+    if (!set.IsMap()) f.fail_key("settings", "a map of setting: value was expected");
+    for (const auto& kv : set) {
+      if (!kv.second.IsScalar()) f.fail(kv.second, f.field("settings." + f.key_name(kv.first)), "a scalar value was expected");
+      s.engine.settings[f.key_name(kv.first)] = kv.second.Scalar();
+    }
+  } else {
+    f.node("settings", false);
+  }
+  f.finish();
+}
+
+// optimizer: the optimizer plugin, algorithm and budget
+void read_optimizer(Fields& f, Scenario& s, const std::filesystem::path&) {
+  s.optimizer.name = f.string("name", "nlopt");
+  s.optimizer.algorithm = f.string("algorithm", "nelder-mead");
+  s.optimizer.budget = f.integer_in("budget", 1, 1000000, 60);
+  s.optimizer.wall_time_s = f.number_in("wall_time_s", 0, 1e7, 0);
+  s.optimizer.tolerance = f.number_in("tolerance", 0, 1, 1e-3, true);
+  f.finish();
+}
+
+struct Section {
+  const char* key;
+  bool required;
+  void (*read)(Fields& f, Scenario& s, const std::filesystem::path& dir);
+};
+// The top-level sections in the order of docs/scenario.md. Each reader checks its own keys
+// (Fields::finish); a later one may use what an earlier one read (the method check in fingers).
+constexpr Section kSections[] = {
+    {"object", true, read_object},
+    {"fixture", false, read_fixture},
+    {"material", false, read_material},
+    {"gripper", true, read_gripper},
+    {"fingers", true, read_fingers},
+    {"grasp", true, read_grasp},
+    {"protocol", false, read_protocol},
+    {"contact", false, read_contact},
+    {"alignment", false, read_alignment},
+    {"quality", false, read_quality},
+    {"experiments", false, read_experiments},
+    {"engine", false, read_engine},
+    {"optimizer", false, read_optimizer},
+};
+
 }  // namespace
 
 Scenario parse_scenario(const std::string& text, const std::filesystem::path& file) {
@@ -202,227 +438,16 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   s.name = top.string("name");
   s.description = top.string("description", "");
   s.seed = static_cast<std::uint64_t>(top.integer_in("seed", 0, 2147483647, 1));
-
-  {
-    Fields f = top.map("object");
-    s.object.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
-    s.object.mass_kg = f.number_in("mass_g", 0, 1e6, std::nullopt, true) * kGToKg;
-    if (f.has("pose")) s.object.X_WO = read_pose(f.map("pose"));
-    f.finish({"pose"});
-  }
-  if (top.has("fixture")) {
-    Fields f = top.map("fixture");
-    s.fixture.mesh = relative_file(f, "mesh", dir, {".stl", ".obj", ".scad"});
-    if (f.has("pose")) s.fixture.X_WF = read_pose(f.map("pose"));
-    f.finish({"pose"});
-  } else {
-    top.node("fixture", false);
-  }
-  if (top.has("material")) {
-    Fields f = top.map("material");
-    s.material.mu_finger_object = f.number_in("friction_finger_object", 0, 10, 0.4);
-    s.material.mu_object_fixture = f.number_in("friction_object_fixture", 0, 10, s.material.mu_finger_object);
-    s.material.mu_other = f.number_in("friction_other", 0, 10, s.material.mu_object_fixture);
-    s.material.restitution = f.number_in("restitution", 0, 1, 0.0);
-    f.finish();
-  } else {
-    top.node("material", false);
-  }
-  {
-    Fields f = top.map("gripper");
-    s.gripper.urdf = relative_file(f, "urdf", dir, {".urdf"});
-    read_urdf(f, s.gripper);
-    if (f.has("stroke_mm")) s.gripper.stroke_m = f.number_in("stroke_mm", 0, 1000, std::nullopt, true) * kMmToM;
-    else f.node("stroke_mm", false);
-    if (f.has("force_n")) s.gripper.force_N = f.number_in("force_n", 0, 100000, std::nullopt, true);
-    else f.node("force_n", false);
-    if (f.has("finger_mass_g")) s.gripper.finger_mass_kg = f.number_in("finger_mass_g", 0, 1e5, std::nullopt, true) * kGToKg;
-    else f.node("finger_mass_g", false);
-    s.gripper.closed_gap_m = f.number_in("closed_gap_mm", 0, 1000, 0.0) * kMmToM;
-    if (f.has("preset")) {
-      // The real gripper the fingers are made for: its mounting interface goes onto the printed
-      // fingers, and the stroke and force asked for here must be ones it has.
-      const std::filesystem::path file = relative_file(f, "preset", dir, {".yaml"});
-      s.gripper.preset = std::make_shared<const GripperPreset>(load_gripper_preset(file));
-      const GripperPreset& p = *s.gripper.preset;
-      auto num = [](double v) {
-        std::ostringstream o;
-        o << v;
-        return o.str();
-      };
-      if (s.gripper.stroke_m > p.stroke_m * (1 + 1e-9))
-        f.fail_key("stroke_mm", num(s.gripper.stroke_m * kMToMm) + " mm is more than the stroke of " + p.name + " (" +
-                                    num(p.stroke_m * kMToMm) + " mm)");
-      if (s.gripper.force_N < p.force_min_N * (1 - 1e-9) || s.gripper.force_N > p.force_max_N * (1 + 1e-9))
-        f.fail_key("force_n", num(s.gripper.force_N) + " N is outside the grip force range of " + p.name + " (" +
-                                  num(p.force_min_N) + "–" + num(p.force_max_N) + " N)");
+  for (const Section& section : kSections) {
+    if (!section.required && !top.has(section.key)) {
+      top.node(section.key, false);
+      continue;
     }
-    f.finish();
-  }
-  {
-    Fields f = top.map("fingers");
-    Fields base = f.map("base");
-    s.fingers.left = read_shape(base.map("left"));
-    s.fingers.right = read_shape(base.map("right"));
-    base.finish();
-    s.fingers.tcp_depth_m = f.number_in("tcp_depth_mm", 0, 1000, 10.0) * kMmToM;
-    s.fingers.method = f.string("method", "pfo");
-    s.fingers.min_wall_m = f.number_in("min_wall_mm", 0.1, 100, 1.0) * kMmToM;
-    if (f.has("pfo")) {
-      Fields pf = f.map("pfo");
-      PfoSpec pfo;
-      pfo.script = relative_file(pf, "script", dir, {".scad"});
-      pfo.params = read_params(pf.map("parameters"));
-      pfo.timeout_s = pf.number_in("timeout_s", 1, 3600, 120.0);
-      pf.finish();
-      s.fingers.pfo = pfo;
-    } else {
-      f.node("pfo", false);
-    }
-    if (f.has("ifm")) {
-      Fields inf = f.map("ifm");
-      s.fingers.ifm.cell_m = inf.number_in("cell_mm", 0.05, 5, 0.5) * kMmToM;
-      if (inf.has("parameters")) s.fingers.ifm.params = read_params(inf.map("parameters"));
-      else inf.node("parameters", false);
-      inf.finish();
-    } else {
-      f.node("ifm", false);
-    }
-    if (s.fingers.method == "pfo" && !s.fingers.pfo) f.fail_key("method", "method is pfo but no fingers.pfo section is given");
-    f.finish();
-  }
-  {
-    Fields f = top.map("grasp");
-    s.X_OT_nominal = read_pose(f.map("nominal"));
-    f.finish();
-  }
-  if (top.has("protocol")) {
-    Fields f = top.map("protocol");
-    ProtocolSpec& p = s.protocol;
-    p.time_step_s = f.number_in("time_step_ms", 0.01, 20, 1.0) * 1e-3;
-    p.settle_s = f.number_in("settle_s", 0, 10, p.settle_s);
-    p.approach_distance_m = f.number_in("approach_mm", 0, 1000, 20) * kMmToM;
-    p.approach_speed_m_s = f.number_in("approach_speed_mm_s", 0, 10000, 100, true) * kMmToM;
-    p.close_speed_m_s = f.number_in("close_speed_mm_s", 0, 10000, 100, true) * kMmToM;
-    p.rest_speed_m_s = f.number_in("rest_speed_mm_s", 0, 1000, 2, true) * kMmToM;
-    p.rest_timeout_s = f.number_in("rest_timeout_s", 0, 100, p.rest_timeout_s, true);
-    p.lift_distance_m = f.number_in("lift_mm", 0, 1000, 50, true) * kMmToM;
-    p.lift_speed_m_s = f.number_in("lift_speed_mm_s", 0, 10000, 100, true) * kMmToM;
-    p.hold_s = f.number_in("hold_s", 0, 100, p.hold_s);
-    p.max_penetration_m = f.number_in("max_penetration_mm", 0, 100, 5, true) * kMmToM;
-    p.max_speed_m_s = f.number_in("max_speed_m_s", 0, 1000, p.max_speed_m_s, true);
-    p.drop_distance_m = f.number_in("drop_distance_mm", 0, 1000, 10, true) * kMmToM;
-    f.finish();
-  } else {
-    top.node("protocol", false);
-  }
-  if (top.has("contact")) {
-    Fields f = top.map("contact");
-    FieldSettings& c = s.contact.field;
-    c.voxel_m = f.number_in("voxel_mm", 0.02, 2, c.voxel_m * kMToMm, true) * kMmToM;
-    c.sample_spacing_m = f.number_in("sample_spacing_mm", 0.1, 10, c.sample_spacing_m * kMToMm, true) * kMmToM;
-    c.interior_band_m = f.number_in("interior_band_mm", 0.1, 50, c.interior_band_m * kMToMm, true) * kMmToM;
-    s.contact.points_per_pair = f.integer_in("points_per_pair", 1, 64, s.contact.points_per_pair);
-    f.finish();
-  } else {
-    top.node("contact", false);
-  }
-  if (top.has("alignment")) {
-    Fields f = top.map("alignment");
-    s.alignment.w_lin = f.number_in("w_lin", 0, 1e6, 1.0);
-    s.alignment.w_ang = f.number_in("w_ang", 0, 1e6, 0.25);
-    s.alignment.epsilon = f.number_in("epsilon", 0, 1e6, 1.0, true);
-    s.alignment.weights = f.choice("weights", {"paper", "code"}, "paper");
-    if (s.alignment.weights == "code" && (f.has("w_lin") || f.has("w_ang")))
-      f.fail(f.node("weights"), f.field("weights"), "'code' sets w_lin and w_ang itself (1/mm, 1/deg); remove w_lin and w_ang or the weights key");
-    if (f.has("free")) s.alignment.free = parse_free_axes(f, "free");
-    s.alignment.reference = f.choice("reference", {"grasp_point", "origin"}, "grasp_point");
-    f.finish();
-  } else {
-    top.node("alignment", false);
+    Fields f = top.map(section.key);
+    section.read(f, s, dir);
   }
   // d_lin of Eq. 2 and A_p are measured at this point of the object (alignment_criterion.hpp)
   s.alignment.p_OR = s.alignment.reference == "grasp_point" ? Vec3(s.X_OT_nominal.translation()) : Vec3(Vec3::Zero());
-  if (top.has("quality")) {
-    Fields f = top.map("quality");
-    if (f.has("weights")) {
-      Fields w = f.map("weights");
-      for (const char* k : {"S", "C", "R", "A", "W", "T", "V"}) s.quality.weights[k] = w.number_in(k, 0, 1000, s.quality.weights[k]);
-      w.finish();
-    } else {
-      f.node("weights", false);
-    }
-    if (f.has("evaluation")) s.quality.evaluation = read_perturbation(f.map("evaluation"), s.quality.evaluation);
-    else f.node("evaluation", false);
-    if (f.has("robustness")) s.quality.robustness = read_perturbation(f.map("robustness"), s.quality.robustness);
-    else f.node("robustness", false);
-    s.quality.stress_limit_Pa = f.number_in("stress_limit_mpa", 0, 1e6, 25, true) * 1e6;
-    s.quality.volume_limit_m3 = f.number_in("volume_limit_cm3", 0, 1e9, 200, true) * 1e-6;
-    s.quality.coverage_radius_m = f.number_in("coverage_radius_mm", 0, 1000, 1, true) * kMmToM;
-    s.quality.coverage_angle_rad = f.number_in("coverage_angle_deg", 0, 180, 15, true) * kDegToRad;
-    f.finish();
-  } else {
-    top.node("quality", false);
-  }
-  if (top.has("experiments")) {
-    Fields f = top.map("experiments");
-    if (f.has("sweeps")) {
-      Fields sw = f.map("sweeps");
-      const std::vector<std::pair<std::string, std::string>> axes{
-          {"x_mm", "x"}, {"y_mm", "y"}, {"z_mm", "z"}, {"thx_deg", "thx"}, {"thy_deg", "thy"}, {"thz_deg", "thz"}};
-      for (const auto& [key, axis] : axes) {
-        if (!sw.has(key)) {
-          sw.node(key, false);
-          continue;
-        }
-        Fields a = sw.map(key);
-        SweepAxis ax;
-        ax.axis = axis;
-        const double to_si = axis.size() == 3 ? kDegToRad : kMmToM;
-        ax.min = a.number("min") * to_si;
-        ax.step = a.number("step") * to_si;
-        ax.max = a.number("max") * to_si;
-        if (!(ax.step > 0)) a.fail_key("step", "step must be > 0");
-        if (ax.min > ax.max) a.fail_key("min", "min is greater than max");
-        a.finish();
-        s.sweeps.push_back(ax);
-      }
-      sw.finish();
-    } else {
-      f.node("sweeps", false);
-    }
-    f.finish();
-  } else {
-    top.node("experiments", false);
-  }
-  if (top.has("engine")) {
-    Fields f = top.map("engine");
-    s.engine.name = f.string("name", "ode");
-    if (f.has("settings")) {
-      const YAML::Node set = f.node("settings");
-      if (!set.IsMap()) f.fail_key("settings", "a map of setting: value was expected");
-      for (const auto& kv : set) {
-        if (!kv.second.IsScalar()) f.fail(kv.second, f.field("settings." + f.key_name(kv.first)), "a scalar value was expected");
-        s.engine.settings[f.key_name(kv.first)] = kv.second.Scalar();
-      }
-    } else {
-      f.node("settings", false);
-    }
-    f.finish();
-  } else {
-    top.node("engine", false);
-  }
-  if (top.has("optimizer")) {
-    Fields f = top.map("optimizer");
-    s.optimizer.name = f.string("name", "nlopt");
-    s.optimizer.algorithm = f.string("algorithm", "nelder-mead");
-    s.optimizer.budget = f.integer_in("budget", 1, 1000000, 60);
-    s.optimizer.wall_time_s = f.number_in("wall_time_s", 0, 1e7, 0);
-    s.optimizer.tolerance = f.number_in("tolerance", 0, 1, 1e-3, true);
-    f.finish();
-  } else {
-    top.node("optimizer", false);
-  }
   top.finish();
   return s;
 }
