@@ -7,6 +7,7 @@ add_library(fingerforge SHARED
   src/process.cpp
   src/scad.cpp
   src/registry.cpp
+  src/engine_features.cpp
   src/yaml_fields.cpp
   src/alignment_criterion.cpp
   src/scenario.cpp

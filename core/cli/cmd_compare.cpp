@@ -12,6 +12,7 @@
 
 #include "alignment_readings.hpp"
 #include "common.hpp"
+#include "fingerforge/engine_features.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -52,7 +53,10 @@ Command add_compare_command(CLI::App& app) {
   return {sub, [=] {
             const std::vector<std::string> names = comma_list(*engines);
             if (names.size() < 2) throw InputError("--engines: give at least two engines, e.g. ode,bullet");
-            for (const auto& n : names) Registry::global().require(PluginKind::Engine, n);  // lists the known ones
+            // each one known (else the known ones are listed) and able to run the protocol, before any runs
+            for (const auto& n : names)
+              require_engine_features(Registry::global().require(PluginKind::Engine, n), grasp_protocol_features(),
+                                      "the grasp protocol");
 
             const auto t_start = std::chrono::steady_clock::now();
             SessionOptions first = *opt;

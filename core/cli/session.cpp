@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "fingerforge/engine_features.hpp"
 #include "fingerforge/error.hpp"
 #include "fingerforge/number_text.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -72,6 +73,8 @@ Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)),
     engine_settings[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   engine = Registry::global().create<Engine>(engine_name);
+  require_engine_features(Registry::global().require(PluginKind::Engine, engine_name), grasp_protocol_features(),
+                          "the grasp protocol");
   threads = o.threads;
   seed = o.seed >= 0 ? static_cast<std::uint64_t>(o.seed) : scenario.seed;
   choice = choose_fingers(o, scenario, object);

@@ -78,6 +78,23 @@ TEST(FaultCli, EvaluateWithAFailingEngineReportsTheFailures) {
   EXPECT_FALSE(j["warnings"].empty());
 }
 
+// An engine that lacks a feature the grasp protocol needs is refused by the feature's name
+// before anything is simulated, by a single-engine command and by compare.
+TEST(FaultCli, EngineWithoutTheProtocolsFeaturesIsRefusedNamingTheFeature) {
+  const std::string path = "FINGERFORGE_PLUGIN_PATH=" + std::string(FF_FAULT_PLUGIN_DIR) + " ";
+  const ShellRun r = sh(path + ff_bin + " evaluate " + test::scenario("cube").string() + " --engine fault-featureless --grasps 2");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("does not have the feature 'kinematic-base', which the grasp protocol needs"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("it has: fault-injection"), std::string::npos) << r.err;
+  test::TempDir dir;
+  const ShellRun c = sh(path + ff_bin + " compare " + test::scenario("cube").string() +
+                        " --engines ode,fault-featureless --every 40 -o " + dir.path().string());
+  EXPECT_EQ(c.code, 2) << c.err;
+  EXPECT_NE(c.err.find("'kinematic-base'"), std::string::npos) << c.err;
+  // the same stand-in with the features runs (and fails its grasps as it is meant to)
+  EXPECT_EQ(sh(path + ff_bin + " evaluate " + test::scenario("cube").string() + " --engine fault-throw --grasps 2").code, 0);
+}
+
 TEST(FaultCli, FailingOpenscadScriptIsAnErrorNamingTheScript) {
   test::TempDir dir;
   std::string yaml;

@@ -2,7 +2,8 @@
 // world: static bodies stay, the base follows its commanded velocity, the fingers follow
 // their motor. Once the base has moved (so settling is unaffected), the fault named by
 // FF_FAULT strikes: "nan" returns NaN poses, "throw" throws from step(), "restless" makes the
-// fingers jitter forever so that they never come to rest.
+// fingers jitter forever so that they never come to rest; "featureless" lacks the features the
+// grasp protocol needs.
 #include <cmath>
 #include <stdexcept>
 
@@ -57,7 +58,14 @@ class FaultEngine final : public ff::Engine {
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override { return std::make_unique<FaultWorld>(d); }
 };
 
+// The grasp protocol's features (engine_features.hpp): this stand-in does move its base as told
+// and close both fingers with one motor. "featureless" declares none, so that core's refusal of
+// an engine without them is tested; it never gets to step.
+#ifdef FF_FAULT_FEATURELESS
 const char* const kCaps[] = {"fault-injection", nullptr};
+#else
+const char* const kCaps[] = {"fault-injection", "kinematic-base", "coupled-fingers", nullptr};
+#endif
 
 }  // namespace
 
