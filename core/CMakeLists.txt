@@ -39,7 +39,9 @@ add_library(fingerforge SHARED
 # GCC 12 with the sanitizers (-O2 -fsanitize=address,undefined) reports -Wmaybe-uninitialized inside
 # CGAL's Epic_converter (it returns a default-constructed Triangle_3 paired with `false`, never read
 # then): a false positive in a system header's instantiation, off for the two CGAL files only.
-set_source_files_properties(src/finger_mount.cpp src/solid_boolean.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang (the fuzz build) has no such warning
+  set_source_files_properties(src/finger_mount.cpp src/solid_boolean.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
 target_include_directories(fingerforge PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(fingerforge
