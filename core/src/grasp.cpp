@@ -112,6 +112,262 @@ struct Failure {
   std::string reason;
 };
 
+// The grasp protocol's phases, in order (docs/grasp.md): placed with the fingers open, approach
+// along z_T, close until the hand rests, lift, hold; then the record is classified.
+enum class Phase { Place, Approach, Close, Lift, Hold };
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::Place: return "place";
+    case Phase::Approach: return "approach";
+    case Phase::Close: return "close";
+    case Phase::Lift: return "lift";
+    case Phase::Hold: return "hold";
+  }
+  return "?";
+}
+
+// How a grasp ended, when a phase decides it (a failure the checks find is thrown instead).
+struct Ending {
+  Outcome outcome;
+  std::string reason;
+};
+
+// One grasp being simulated: the world, the clock, the record, and one function per phase. A
+// phase returns an Ending when it decides the grasp, nothing when the next phase follows, and
+// throws Failure for trouble the per-step checks find. The engine never decides an outcome.
+class GraspRun {
+ public:
+  GraspRun(const GraspModel& m, const Pose& X_OT, const Pose& X_WO0, const FrameSink& sink)
+      : m_(m), s_(m.scenario), P_(m.scenario.protocol), dt_(P_.time_step_s), sink_(sink), X_WO0_(X_WO0),
+        wall0_(std::chrono::steady_clock::now()) {
+    rec_.X_OT_grasp = X_OT;
+    const Pose X_WT_grasp = X_WO0 * X_OT;
+    approach_W_ = X_WT_grasp.linear().col(2);
+    X_WT_start_ = X_WT_grasp;
+    X_WT_start_.translation() -= approach_W_ * P_.approach_distance_m;
+  }
+
+  // 1. The world built with the gripper placed, fingers open: anything of the gripper inside the
+  // object or fixture? Decided by the same fields that make the contacts, identical for every engine.
+  template <class Build>
+  std::optional<Ending> place(Build build) {
+    w_ = build(X_WO0_, X_WT_start_);
+    // The placed world as the trajectory's first frame (no step yet, so no contacts): a grasp
+    // refused right here still shows where the gripper was.
+    if (sink_) record_frame(false);
+    const Pose X_WG = X_WT_start_ * m_.X_TG, X_WL = X_WT_start_ * m_.X_TFl_open, X_WR = X_WT_start_ * m_.X_TFr_open;
+    const std::pair<const SolidField*, Pose> parts[] = {{m_.base_field.get(), X_WG}, {m_.left_field.get(), X_WL}, {m_.right_field.get(), X_WR}};
+    for (const auto& [g, X] : parts) {
+      if (max_penetration(*g, X, *m_.object_field, X_WO0_) > 1e-4)
+        return Ending{Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the object"};
+      if (m_.fixture_field && max_penetration(*g, X, *m_.fixture_field, s_.fixture.X_WF) > 1e-4)
+        return Ending{Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the fixture"};
+    }
+    return std::nullopt;
+  }
+
+  // 2. Approach along z_T, fingers held open.
+  void approach() {
+    phase_ = Phase::Approach;
+    w_->set_finger_motor(-P_.close_speed_m_s, s_.gripper.force_N);
+    move_base(approach_W_, P_.approach_distance_m, P_.approach_speed_m_s);
+  }
+
+  // 3. Close and wait for rest; a hand that closed on nothing has missed.
+  std::optional<Ending> close() {
+    phase_ = Phase::Close;
+    w_->set_finger_motor(P_.close_speed_m_s, s_.gripper.force_N);
+    const double travel = s_.gripper.stroke_m / 2;
+    double q_prev[2] = {w_->finger_position(0), w_->finger_position(1)};
+    const double t_close0 = t_;
+    int rest_steps = 0;
+    while (true) {
+      step();
+      const double q[2] = {w_->finger_position(0), w_->finger_position(1)};
+      const double qd = std::max(std::abs(q[0] - q_prev[0]), std::abs(q[1] - q_prev[1])) / dt_;
+      q_prev[0] = q[0];
+      q_prev[1] = q[1];
+      // The hand is at rest when its fingers stop (as in the reference procedure); an object
+      // still settling in the fingers is judged by the lift, not by this wait.
+      rest_steps = qd < P_.rest_speed_m_s ? rest_steps + 1 : 0;
+      if (rest_steps >= 20 && t_ - t_close0 > 0.02) break;  // 20 ms still
+      if (t_ - t_close0 > P_.rest_timeout_s) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": time-out, no rest within " << P_.rest_timeout_s << " s of closing";
+        throw Failure{os.str()};
+      }
+    }
+    bool touch[2] = {false, false};
+    for (const Contact& c : w_->contacts()) {
+      if (!pair_is(c, finger, is_object)) continue;
+      const int f = finger(c.body_a) ? c.body_a : c.body_b;
+      touch[f == kLeft ? 0 : 1] = true;
+    }
+    if (!touch[0] && !touch[1]) {
+      const bool closed = w_->finger_position(0) > travel - 1e-4;
+      return Ending{Outcome::Failure, std::string(reason::kMissed) + (closed ? ": fingers closed on nothing" : ": no finger touches the object")};
+    }
+    // The material point of the object at the TCP when the hand came to rest: how far it moves
+    // in the TCP frame by the end of the hold is the slip (the reference procedure's measure).
+    const Pose X_WT_closed = w_->body_state(kBase).X_WB * m_.X_TG.inverse();
+    const Pose X_TO_closed = X_WT_closed.inverse() * w_->body_state(kObject).X_WB;
+    p_OQ_ = X_TO_closed.inverse() * Vec3::Zero();
+    return std::nullopt;
+  }
+
+  // 4. Lift straight up.
+  void lift() {
+    phase_ = Phase::Lift;
+    move_base(Vec3::UnitZ(), P_.lift_distance_m, P_.lift_speed_m_s);
+  }
+
+  // 5. Hold, then 6. classify: dropped, or held and judged by the scenario's alignment test
+  // against the expected pose (none: this is the nominal grasp itself).
+  std::optional<Ending> hold_and_classify(const std::optional<Pose>& expected, bool nominal_known) {
+    phase_ = Phase::Hold;
+    // Which finger touched the object at the end of the hold is judged over the last
+    // kTouchWindow steps, not from the last step alone: a rigid-contact solver (Bullet's
+    // sequential impulses) can push a resting contact exactly out of penetration, so its points
+    // vanish for a step and come back in the next (a peg held between flat fingers: 1–8 points
+    // step to step). An object that really left a finger does not touch it for the whole window.
+    // The contacts at hold are those of the last step in which both fingers touched.
+    constexpr long kTouchWindow = 20;
+    const long hold_steps = std::lround(P_.hold_s / dt_);
+    long last_touch[2] = {-1, -1};
+    for (long i = 0; i < hold_steps; ++i) {
+      step();
+      bool touch_now[2] = {false, false};
+      for (const Contact& c : w_->contacts())
+        if (pair_is(c, finger, is_object)) touch_now[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
+      for (int f = 0; f < 2; ++f)
+        if (touch_now[f]) last_touch[f] = i;
+      if (touch_now[0] && touch_now[1]) {
+        rec_.contacts_at_hold.clear();
+        for (const Contact& c : w_->contacts())
+          if (pair_is(c, finger, is_object)) rec_.contacts_at_hold.push_back(c);
+      }
+    }
+    const Pose X_WO = w_->body_state(kObject).X_WB;
+    const Pose X_WT = w_->body_state(kBase).X_WB * m_.X_TG.inverse();
+    rec_.X_TO_final = X_WT.inverse() * X_WO;
+    rec_.X_WO_final = X_WO;
+    const double slip = (rec_.X_TO_final * p_OQ_).norm();
+    rec_.slip_m = slip;
+    bool on_fixture = false;
+    for (const Contact& c : w_->contacts())
+      if (pair_is(c, is_object, env)) on_fixture = true;
+    const bool touch_hold[2] = {last_touch[0] >= hold_steps - kTouchWindow, last_touch[1] >= hold_steps - kTouchWindow};
+    if (!touch_hold[0] || !touch_hold[1]) {  // dropped: what touched in the last step
+      rec_.contacts_at_hold.clear();
+      for (const Contact& c : w_->contacts())
+        if (pair_is(c, finger, is_object)) rec_.contacts_at_hold.push_back(c);
+    }
+    if (slip > P_.drop_distance_m || on_fixture || !touch_hold[0] || !touch_hold[1]) {
+      std::ostringstream os;
+      os << reason::kDropped << ": ";
+      if (on_fixture) os << "the object is still on the fixture";
+      else if (!touch_hold[0] || !touch_hold[1]) os << "the object lost contact with the " << (touch_hold[0] ? "right" : "left") << " finger";
+      else os << "the object slipped " << slip * 1e3 << " mm in the fingers (limit " << P_.drop_distance_m * 1e3 << " mm)";
+      return Ending{Outcome::Failure, os.str()};
+    }
+    // No expected pose: this is the nominal grasp itself (classified by nominal_record), or the
+    // nominal grasp failed and no grasp can be called aligned.
+    if (!expected) return Ending{Outcome::Misaligned, nominal_known ? "no expected pose: the nominal grasp fails" : ""};
+    // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
+    const AlignmentReading criterion = s_.alignment.criterion();
+    const AlignmentError err = criterion.error(*expected, rec_.X_TO_final);
+    rec_.error_mm = err.mm;
+    rec_.error_deg = err.deg;
+    return Ending{criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, ""};
+  }
+
+  GraspRecord finish(Ending e) {
+    rec_.outcome = e.outcome;
+    rec_.reason = std::move(e.reason);
+    rec_.sim_time_s = t_;
+    rec_.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0_).count();
+    return rec_;
+  }
+
+ private:
+  static bool gripper(int b) { return b == kBase || b == kLeft || b == kRight; }
+  static bool finger(int b) { return b == kLeft || b == kRight; }
+  static bool env(int b) { return b == kFixture || b == -1; }
+  static bool is_object(int b) { return b == kObject; }
+  template <class A, class B>
+  static bool pair_is(const Contact& c, A pa, B pb) {
+    return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a));
+  }
+
+  // A trajectory frame for the sink: every body's pose, and the contacts of the last step.
+  void record_frame(bool with_contacts) {
+    TrajectoryFrame f;
+    f.t_s = t_;
+    f.phase = to_string(phase_);
+    for (int b = 0; b <= kRight; ++b) f.X_WB.push_back(w_->body_state(b).X_WB);
+    if (with_contacts) f.contacts = w_->contacts();
+    sink_(f);
+  }
+
+  // One step plus every check that turns trouble into a recorded failure.
+  void step() {
+    w_->step();
+    t_ += dt_;
+    ++rec_.steps;
+    const char* const phase = to_string(phase_);
+    for (int b : {kObject, kLeft, kRight}) {
+      const BodyState st = w_->body_state(b);
+      if (!finite(st)) throw Failure{std::string(reason::kSimulation) + ": NaN in the state of body " + std::to_string(b) + " (" + phase + ")"};
+      if (st.v_WB.norm() > P_.max_speed_m_s) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": energy blow-up, body " << b << " at " << st.v_WB.norm() << " m/s (" << phase << ")";
+        throw Failure{os.str()};
+      }
+    }
+    for (const Contact& c : w_->contacts()) {
+      if (c.depth_m > P_.max_penetration_m) {
+        std::ostringstream os;
+        os << reason::kSimulation << ": penetration " << c.depth_m * 1e3 << " mm between bodies " << c.body_a << " and "
+           << c.body_b << " (" << phase << ")";
+        throw Failure{os.str()};
+      }
+      if (pair_is(c, gripper, env))
+        throw Failure{std::string(reason::kCollision) + ": gripper touched the fixture (" + phase + ")"};
+      // the prescribed (infinitely strong) base driving a finger into the object: a crash
+      if (phase_ == Phase::Approach && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
+        throw Failure{std::string(reason::kCollision) + ": gripper crashed into the object (approach)"};
+    }
+    if (sink_ && rec_.steps % 10 == 0) record_frame(true);
+  }
+
+  // Moves the base along a world direction with a C1 profile, stepping until it arrives.
+  void move_base(const Vec3& dir_W, double distance, double speed) {
+    const SmoothMove mv(distance, speed, 0.05);
+    const long n = static_cast<long>(std::ceil(mv.T / dt_));
+    for (long i = 0; i < n; ++i) {
+      const double v = (mv.at((i + 1) * dt_) - mv.at(i * dt_)) / dt_;
+      w_->set_base_velocity(dir_W * v, Vec3::Zero());
+      step();
+    }
+    w_->set_base_velocity(Vec3::Zero(), Vec3::Zero());
+  }
+
+  const GraspModel& m_;
+  const Scenario& s_;
+  const ProtocolSpec& P_;
+  const double dt_;
+  const FrameSink& sink_;
+  const Pose X_WO0_;
+  const std::chrono::steady_clock::time_point wall0_;
+  Vec3 approach_W_ = Vec3::Zero();
+  Pose X_WT_start_ = Pose::Identity();
+  Vec3 p_OQ_ = Vec3::Zero();  ///< the object's point at the TCP when the hand came to rest
+  std::unique_ptr<World> w_;
+  double t_ = 0;
+  Phase phase_ = Phase::Place;
+  GraspRecord rec_;
+};
+
 }  // namespace
 
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh) {
@@ -275,213 +531,30 @@ std::uint64_t GraspSimulator::batch_fingerprint(const std::vector<Pose>& grasps)
 }
 
 GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const {
-  const auto wall0 = std::chrono::steady_clock::now();
-  const GraspModel& m = *model_;
-  const Scenario& s = m.scenario;
-  const ProtocolSpec& P = s.protocol;
-  const double dt = P.time_step_s;
-  GraspRecord rec;
-  rec.X_OT_grasp = X_OT;
-  const Pose X_WO0 = settled_object_pose();
-  const Pose X_WT_grasp = X_WO0 * X_OT;
-  const Vec3 approach_W = X_WT_grasp.linear().col(2);
-  Pose X_WT_start = X_WT_grasp;
-  X_WT_start.translation() -= approach_W * P.approach_distance_m;
-  double t = 0;
-  std::string phase = "place";
-  std::unique_ptr<World> w;
-
-  auto finish = [&](Outcome o, std::string why) {
-    rec.outcome = o;
-    rec.reason = std::move(why);
-    rec.sim_time_s = t;
-    rec.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - wall0).count();
-    return rec;
-  };
-  auto gripper = [](int b) { return b == kBase || b == kLeft || b == kRight; };
-  auto finger = [](int b) { return b == kLeft || b == kRight; };
-  auto env = [](int b) { return b == kFixture || b == -1; };
-  auto pair_is = [](const Contact& c, auto pa, auto pb) { return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a)); };
-  auto is_object = [](int b) { return b == kObject; };
-
-  // A trajectory frame for the sink: every body's pose, and the contacts of the last step.
-  auto record_frame = [&](bool with_contacts) {
-    TrajectoryFrame f;
-    f.t_s = t;
-    f.phase = phase;
-    for (int b = 0; b <= kRight; ++b) f.X_WB.push_back(w->body_state(b).X_WB);
-    if (with_contacts) f.contacts = w->contacts();
-    sink(f);
-  };
-  // One step plus every check that turns trouble into a recorded failure.
-  auto step = [&]() {
-    w->step();
-    t += dt;
-    ++rec.steps;
-    for (int b : {kObject, kLeft, kRight}) {
-      const BodyState st = w->body_state(b);
-      if (!finite(st)) throw Failure{std::string(reason::kSimulation) + ": NaN in the state of body " + std::to_string(b) + " (" + phase + ")"};
-      if (st.v_WB.norm() > P.max_speed_m_s) {
-        std::ostringstream os;
-        os << reason::kSimulation << ": energy blow-up, body " << b << " at " << st.v_WB.norm() << " m/s (" << phase << ")";
-        throw Failure{os.str()};
-      }
-    }
-    for (const Contact& c : w->contacts()) {
-      if (c.depth_m > P.max_penetration_m) {
-        std::ostringstream os;
-        os << reason::kSimulation << ": penetration " << c.depth_m * 1e3 << " mm between bodies " << c.body_a << " and "
-           << c.body_b << " (" << phase << ")";
-        throw Failure{os.str()};
-      }
-      if (pair_is(c, gripper, env)) throw Failure{std::string(reason::kCollision) + ": gripper touched the fixture (" + phase + ")"};
-      // the prescribed (infinitely strong) base driving a finger into the object: a crash
-      if (phase == "approach" && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
-        throw Failure{std::string(reason::kCollision) + ": gripper crashed into the object (approach)"};
-    }
-    if (sink && rec.steps % 10 == 0) record_frame(true);
-  };
-  // Moves the base along a world direction with a C1 profile, stepping until it arrives.
-  auto move_base = [&](const Vec3& dir_W, double distance, double speed) {
-    const SmoothMove mv(distance, speed, 0.05);
-    const long n = static_cast<long>(std::ceil(mv.T / dt));
-    for (long i = 0; i < n; ++i) {
-      const double v = (mv.at((i + 1) * dt) - mv.at(i * dt)) / dt;
-      w->set_base_velocity(dir_W * v, Vec3::Zero());
-      step();
-    }
-    w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
-  };
-
+  GraspRun run(*model_, X_OT, settled_object_pose(), sink);
   try {
-    try {
-      w = engine_.build(world_desc(X_WO0, X_WT_start));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(s.file.string() + ": engine." + std::string(e.what()));
-    }
-    // The placed world as the trajectory's first frame (no step yet, so no contacts): a grasp
-    // refused right here still shows where the gripper was.
-    if (sink) record_frame(false);
-    // 1. Placed, fingers open: anything of the gripper inside the object or fixture? Decided
-    // by the same fields that make the contacts, identical for every engine.
-    {
-      const Pose X_WG = X_WT_start * m.X_TG, X_WL = X_WT_start * m.X_TFl_open, X_WR = X_WT_start * m.X_TFr_open;
-      const std::pair<const SolidField*, Pose> parts[] = {{m.base_field.get(), X_WG}, {m.left_field.get(), X_WL}, {m.right_field.get(), X_WR}};
-      for (const auto& [g, X] : parts) {
-        if (max_penetration(*g, X, *m.object_field, X_WO0) > 1e-4)
-          return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the object");
-        if (m.fixture_field && max_penetration(*g, X, *m.fixture_field, s.fixture.X_WF) > 1e-4)
-          return finish(Outcome::Failure, std::string(reason::kCollisionInitially) + ": the open gripper intersects the fixture");
+    std::optional<Ending> end = run.place([&](const Pose& X_WO, const Pose& X_WT) {
+      try {
+        return engine_.build(world_desc(X_WO, X_WT));
+      } catch (const std::invalid_argument& e) {
+        throw InputError(model_->scenario.file.string() + ": engine." + std::string(e.what()));
       }
+    });
+    if (!end) {
+      run.approach();
+      end = run.close();
     }
-    const double F = s.gripper.force_N;
-    // 2. Approach along z_T, fingers held open.
-    phase = "approach";
-    w->set_finger_motor(-P.close_speed_m_s, F);
-    move_base(approach_W, P.approach_distance_m, P.approach_speed_m_s);
-    // 3. Close and wait for rest.
-    phase = "close";
-    w->set_finger_motor(P.close_speed_m_s, F);
-    const double travel = s.gripper.stroke_m / 2;
-    double q_prev[2] = {w->finger_position(0), w->finger_position(1)};
-    const double t_close0 = t;
-    int rest_steps = 0;
-    while (true) {
-      step();
-      const double q[2] = {w->finger_position(0), w->finger_position(1)};
-      const double qd = std::max(std::abs(q[0] - q_prev[0]), std::abs(q[1] - q_prev[1])) / dt;
-      q_prev[0] = q[0];
-      q_prev[1] = q[1];
-      // The hand is at rest when its fingers stop (as in the reference procedure); an object
-      // still settling in the fingers is judged by the lift, not by this wait.
-      rest_steps = qd < P.rest_speed_m_s ? rest_steps + 1 : 0;
-      if (rest_steps >= 20 && t - t_close0 > 0.02) break;  // 20 ms still
-      if (t - t_close0 > P.rest_timeout_s) {
-        std::ostringstream os;
-        os << reason::kSimulation << ": time-out, no rest within " << P.rest_timeout_s << " s of closing";
-        throw Failure{os.str()};
-      }
+    if (!end) {
+      run.lift();
+      end = run.hold_and_classify(expected, nominal_once_done_);
     }
-    bool touch[2] = {false, false};
-    for (const Contact& c : w->contacts()) {
-      if (!pair_is(c, finger, is_object)) continue;
-      const int f = finger(c.body_a) ? c.body_a : c.body_b;
-      touch[f == kLeft ? 0 : 1] = true;
-    }
-    if (!touch[0] && !touch[1]) {
-      const bool closed = w->finger_position(0) > travel - 1e-4;
-      return finish(Outcome::Failure, std::string(reason::kMissed) + (closed ? ": fingers closed on nothing" : ": no finger touches the object"));
-    }
-    // The material point of the object at the TCP when the hand came to rest: how far it moves
-    // in the TCP frame by the end of the hold is the slip (the reference procedure's measure).
-    const Pose X_WT_closed = w->body_state(kBase).X_WB * m.X_TG.inverse();
-    const Pose X_TO_closed = X_WT_closed.inverse() * w->body_state(kObject).X_WB;
-    const Vec3 p_OQ = X_TO_closed.inverse() * Vec3::Zero();
-    // 4. Lift straight up, 5. hold.
-    phase = "lift";
-    move_base(Vec3::UnitZ(), P.lift_distance_m, P.lift_speed_m_s);
-    phase = "hold";
-    // Which finger touched the object at the end of the hold is judged over the last
-    // kTouchWindow steps, not from the last step alone: a rigid-contact solver (Bullet's
-    // sequential impulses) can push a resting contact exactly out of penetration, so its points
-    // vanish for a step and come back in the next (a peg held between flat fingers: 1–8 points
-    // step to step). An object that really left a finger does not touch it for the whole window.
-    // The contacts at hold are those of the last step in which both fingers touched.
-    constexpr long kTouchWindow = 20;
-    const long hold_steps = std::lround(P.hold_s / dt);
-    long last_touch[2] = {-1, -1};
-    for (long i = 0; i < hold_steps; ++i) {
-      step();
-      bool touch_now[2] = {false, false};
-      for (const Contact& c : w->contacts())
-        if (pair_is(c, finger, is_object)) touch_now[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
-      for (int f = 0; f < 2; ++f)
-        if (touch_now[f]) last_touch[f] = i;
-      if (touch_now[0] && touch_now[1]) {
-        rec.contacts_at_hold.clear();
-        for (const Contact& c : w->contacts())
-          if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
-      }
-    }
-    // 6. Classify.
-    const Pose X_WO = w->body_state(kObject).X_WB;
-    const Pose X_WT = w->body_state(kBase).X_WB * m.X_TG.inverse();
-    rec.X_TO_final = X_WT.inverse() * X_WO;
-    rec.X_WO_final = X_WO;
-    const double slip = (rec.X_TO_final * p_OQ).norm();
-    rec.slip_m = slip;
-    bool on_fixture = false;
-    for (const Contact& c : w->contacts())
-      if (pair_is(c, is_object, env)) on_fixture = true;
-    const bool touch_hold[2] = {last_touch[0] >= hold_steps - kTouchWindow, last_touch[1] >= hold_steps - kTouchWindow};
-    if (!touch_hold[0] || !touch_hold[1]) {  // dropped: what touched in the last step
-      rec.contacts_at_hold.clear();
-      for (const Contact& c : w->contacts())
-        if (pair_is(c, finger, is_object)) rec.contacts_at_hold.push_back(c);
-    }
-    if (slip > P.drop_distance_m || on_fixture || !touch_hold[0] || !touch_hold[1]) {
-      std::ostringstream os;
-      os << reason::kDropped << ": ";
-      if (on_fixture) os << "the object is still on the fixture";
-      else if (!touch_hold[0] || !touch_hold[1]) os << "the object lost contact with the " << (touch_hold[0] ? "right" : "left") << " finger";
-      else os << "the object slipped " << slip * 1e3 << " mm in the fingers (limit " << P.drop_distance_m * 1e3 << " mm)";
-      return finish(Outcome::Failure, os.str());
-    }
-    // No expected pose: this is the nominal grasp itself (classified by nominal_record), or the
-    // nominal grasp failed and no grasp can be called aligned.
-    if (!expected) return finish(Outcome::Misaligned, nominal_once_done_ ? "no expected pose: the nominal grasp fails" : "");
-    // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
-    const AlignmentReading criterion = s.alignment.criterion();
-    const AlignmentError err = criterion.error(*expected, rec.X_TO_final);
-    rec.error_mm = err.mm;
-    rec.error_deg = err.deg;
-    return finish(criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, "");
+    return run.finish(*end);
   } catch (const Failure& f) {
-    return finish(Outcome::Failure, f.reason);
+    return run.finish({Outcome::Failure, f.reason});
   } catch (const InputError&) {
     throw;  // a bad setting is the user's error, not the grasp's
   } catch (const std::exception& e) {
-    return finish(Outcome::Failure, std::string(reason::kSimulation) + ": engine error: " + e.what());
+    return run.finish({Outcome::Failure, std::string(reason::kSimulation) + ": engine error: " + e.what()});
   }
 }
 
