@@ -403,7 +403,7 @@ struct Section {
   void (*read)(Fields& f, Scenario& s, const std::filesystem::path& dir);
 };
 // The top-level sections in the order of docs/scenario.md. Each reader checks its own keys
-// (Fields::finish); a later one may use what an earlier one read (the method check in fingers).
+// (Fields::finish); what spans sections (the alignment reference point is the grasp's) follows them.
 constexpr Section kSections[] = {
     {"object", true, read_object},
     {"fixture", false, read_fixture},
