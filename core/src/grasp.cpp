@@ -241,11 +241,7 @@ class GraspRun {
         if (pair_is(c, finger, is_object)) touch_now[(c.body_a == kLeft || c.body_b == kLeft) ? 0 : 1] = true;
       for (int f = 0; f < 2; ++f)
         if (touch_now[f]) last_touch[f] = i;
-      if (touch_now[0] && touch_now[1]) {
-        rec_.contacts_at_hold.clear();
-        for (const Contact& c : w_->contacts())
-          if (pair_is(c, finger, is_object)) rec_.contacts_at_hold.push_back(c);
-      }
+      if (touch_now[0] && touch_now[1]) keep_finger_contacts();
     }
     const Pose X_WO = w_->body_state(kObject).X_WB;
     const Pose X_WT = w_->body_state(kBase).X_WB * m_.X_TG.inverse();
@@ -257,11 +253,7 @@ class GraspRun {
     for (const Contact& c : w_->contacts())
       if (pair_is(c, is_object, env)) on_fixture = true;
     const bool touch_hold[2] = {last_touch[0] >= hold_steps - kTouchWindow, last_touch[1] >= hold_steps - kTouchWindow};
-    if (!touch_hold[0] || !touch_hold[1]) {  // dropped: what touched in the last step
-      rec_.contacts_at_hold.clear();
-      for (const Contact& c : w_->contacts())
-        if (pair_is(c, finger, is_object)) rec_.contacts_at_hold.push_back(c);
-    }
+    if (!touch_hold[0] || !touch_hold[1]) keep_finger_contacts();  // dropped: what touched in the last step
     if (slip > P_.drop_distance_m || on_fixture || !touch_hold[0] || !touch_hold[1]) {
       std::ostringstream os;
       os << reason::kDropped << ": ";
@@ -297,6 +289,13 @@ class GraspRun {
   template <class A, class B>
   static bool pair_is(const Contact& c, A pa, B pb) {
     return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a));
+  }
+
+  // The record's contacts at hold: the finger–object contacts of the last step.
+  void keep_finger_contacts() {
+    rec_.contacts_at_hold.clear();
+    for (const Contact& c : w_->contacts())
+      if (pair_is(c, finger, is_object)) rec_.contacts_at_hold.push_back(c);
   }
 
   // A trajectory frame for the sink: every body's pose, and the contacts of the last step.

@@ -26,10 +26,10 @@ using ff::ifm::HeightFieldSolid;
 
 // The material the imprint keeps, as a solid that the body is intersected with. Per node: the
 // imprinted [back, front] where the imprint moved a face; the body's own face (10 µm out) at a
-// node next to one that was cut, so that between the two the cut surface falls to the body's face as in an
-// IFM finger's height field; and 1 mm past the body's extent farther from any cut, so that the
-// intersection leaves the script's own surface there untouched (a chamfer, a round side, a
-// pocket's wall). Nodes just beyond the body's outline are cut as their nearest node with
+// node next to one that was cut, so that between the two the cut surface falls to the body's
+// face as in an IFM finger's height field; and 1 mm past the body's extent farther from any
+// cut, so that the intersection leaves the script's own surface there untouched (a chamfer, a
+// round side, a pocket's wall). Nodes just beyond the body's outline are cut as their nearest node with
 // material (imprint), so a cut at the edge runs out past it.
 HeightFieldSolid kept_region(const HeightFieldSolid& body, const HeightFieldSolid& imprinted) {
   double front_far = -std::numeric_limits<double>::infinity(), back_near = std::numeric_limits<double>::infinity();
@@ -72,10 +72,7 @@ HeightFieldSolid kept_region(const HeightFieldSolid& body, const HeightFieldSoli
 class PfoIfm final : public ff::FingerGenerator {
  public:
   std::vector<ff::ParamSpec> parameters(const ff::Scenario& s) const override {
-    if (!s.fingers.pfo)
-      throw ff::InputError(s.file.string() +
-                           ": fingers.pfo: the pfo-ifm method needs a fingers.pfo section (the body's script and parameters)");
-    std::vector<ff::ParamSpec> out = s.fingers.pfo->params;
+    std::vector<ff::ParamSpec> out = ff::pfo::section(s, "pfo-ifm").params;
     for (const ff::ParamSpec& p : ff::ifm::imprint_parameters(s)) {
       for (const ff::ParamSpec& q : out)
         if (q.name == p.name)
@@ -89,7 +86,7 @@ class PfoIfm final : public ff::FingerGenerator {
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::Scenario& s = *req.scenario;
-    const ff::PfoSpec& pfo = *s.fingers.pfo;
+    const ff::PfoSpec& pfo = ff::pfo::section(s, "pfo-ifm");
     std::set<std::string> pfo_names;
     for (const ff::ParamSpec& p : pfo.params) pfo_names.insert(p.name);
     ff::ParamValues body_values, imprint_values;

@@ -5,7 +5,6 @@
 // `-D finger="right"`, plus `-D name=value` for every parameter declared under
 // fingers.pfo.parameters in the scenario (name_mm / name_deg keys; see docs/plugins.md).
 // Renders are cached by a hash of script text, definitions and OpenSCAD version.
-#include "fingerforge/error.hpp"
 #include "fingerforge/fingers_api.hpp"
 #include "fingerforge/plugin_api.hpp"
 #include "pfo_render.hpp"
@@ -15,9 +14,7 @@ namespace {
 class PfoOpenscad final : public ff::FingerGenerator {
  public:
   std::vector<ff::ParamSpec> parameters(const ff::Scenario& s) const override {
-    if (!s.fingers.pfo)
-      throw ff::InputError(s.file.string() + ": fingers.pfo: the pfo-openscad method needs a fingers.pfo section (script, parameters)");
-    return s.fingers.pfo->params;
+    return ff::pfo::section(s, "pfo-openscad").params;
   }
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {

@@ -5,6 +5,13 @@
 
 namespace ff::pfo {
 
+const PfoSpec& section(const Scenario& s, const std::string& method) {
+  if (!s.fingers.pfo)
+    throw InputError(s.file.string() + ": fingers.pfo: the " + method +
+                     " method needs a fingers.pfo section (the finger script and its parameters)");
+  return *s.fingers.pfo;
+}
+
 TriMesh render_finger(const PfoSpec& pfo, const ParamValues& values, Side side) {
   std::map<std::string, std::string> defines;
   for (const auto& [k, v] : values) defines[k] = scad_number(v);

@@ -1,10 +1,15 @@
 // One PFO finger: the scenario's OpenSCAD script rendered headless for one side, with
 // `-D finger="left"|"right"` and `-D name=value` for every value given (name as declared under
-// fingers.pfo.parameters, in its own unit). Shared by pfo-openscad and pfo-ifm, whose body it is.
+// fingers.pfo.parameters, in its own unit), and the check that the scenario has that section.
+// Shared by pfo-openscad and pfo-ifm, whose body it is.
 #pragma once
 #include "fingerforge/fingers_api.hpp"
 
 namespace ff::pfo {
+
+/// The scenario's fingers.pfo section; an InputError naming the method that needs it when the
+/// scenario has none.
+const PfoSpec& section(const Scenario& s, const std::string& method);
 
 /// The finger's closed mesh in its finger frame (m). A script that fails, hangs past the
 /// section's timeout, or draws nothing is an InvalidDesign naming the script and the side.
