@@ -79,13 +79,19 @@ if(NOT _ff_git EQUAL 0)
 endif()
 set(FF_BUILD_ID "${PROJECT_VERSION}-${FF_GIT_COMMIT}-${CMAKE_CXX_COMPILER_ID}${CMAKE_CXX_COMPILER_VERSION}-${CMAKE_BUILD_TYPE}")
 
-# A plugin is a MODULE library placed in the plugin folder.
+# A plugin is a MODULE library placed in the plugin folder. It is built against the SDK alone
+# (core/include/fingerforge/sdk, header-only: target fingerforge-sdk) and links nothing of
+# core; --no-undefined turns a call into core's internals into a link error here rather than a
+# refusal at load time. (Not under the sanitizers: their runtime resolves in the program.)
 function(ff_add_plugin target)
   add_library(${target} MODULE ${ARGN})
-  target_link_libraries(${target} PRIVATE fingerforge)
+  target_link_libraries(${target} PRIVATE fingerforge-sdk)
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME ${target}
     LIBRARY_OUTPUT_DIRECTORY ${FF_PLUGIN_BUILD_DIR}
     CXX_VISIBILITY_PRESET hidden)
+  if(NOT FF_SANITIZE AND NOT FF_FUZZ)
+    target_link_options(${target} PRIVATE LINKER:--no-undefined)
+  endif()
   install(TARGETS ${target} LIBRARY DESTINATION lib/fingerforge/plugins)
   # the engines built, by registry name: the physics tests check that each one loaded
   if(target MATCHES "^ff-engine-(.+)$")

@@ -1,5 +1,39 @@
-# libfingerforge (shared) and the fingerforge program.
-add_library(fingerforge SHARED
+# The plugin SDK: header-only (include/fingerforge/sdk), the one thing plugins build against.
+# Installed with its CMake package (find_package(fingerforge) → fingerforge::sdk and
+# fingerforge_add_plugin; cmake/fingerforgeConfig.cmake.in).
+add_library(fingerforge-sdk INTERFACE)
+target_include_directories(fingerforge-sdk INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(fingerforge-sdk INTERFACE Eigen3::Eigen)
+target_compile_features(fingerforge-sdk INTERFACE cxx_std_17)
+set_target_properties(fingerforge-sdk PROPERTIES EXPORT_NAME sdk)
+add_library(fingerforge::sdk ALIAS fingerforge-sdk)
+# Every SDK header compiles on its own as C++17 (what docs/plugins.md promises plugin authors).
+file(GLOB ff_sdk_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/fingerforge/sdk/*.hpp)
+set(ff_sdk_header_checks)
+foreach(h ${ff_sdk_headers})
+  get_filename_component(n ${h} NAME_WE)
+  file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/sdk-header-check/${n}.cpp CONTENT "#include \"fingerforge/sdk/${n}.hpp\"\n")
+  list(APPEND ff_sdk_header_checks ${CMAKE_CURRENT_BINARY_DIR}/sdk-header-check/${n}.cpp)
+endforeach()
+add_library(ff-sdk-headers-cxx17 OBJECT ${ff_sdk_header_checks})
+target_link_libraries(ff-sdk-headers-cxx17 PRIVATE fingerforge-sdk)
+set_target_properties(ff-sdk-headers-cxx17 PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+install(TARGETS fingerforge-sdk EXPORT fingerforgeTargets)
+install(DIRECTORY include/fingerforge/sdk DESTINATION include/fingerforge)
+install(EXPORT fingerforgeTargets NAMESPACE fingerforge:: DESTINATION lib/cmake/fingerforge)
+include(CMakePackageConfigHelpers)
+set(FF_PLUGIN_INSTALL_RELDIR lib/fingerforge/plugins)
+configure_package_config_file(cmake/fingerforgeConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/fingerforgeConfig.cmake
+  INSTALL_DESTINATION lib/cmake/fingerforge PATH_VARS FF_PLUGIN_INSTALL_RELDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/fingerforgeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/fingerforgeConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/fingerforgeConfigVersion.cmake
+  DESTINATION lib/cmake/fingerforge)
+
+# libfingerforge: core, a static library of the fingerforge program and the tests. Nothing of
+# it is exported to plugins (they link none of it: see ff_add_plugin), so its internals can
+# change without touching any plugin; what plugins see is the SDK above.
+add_library(fingerforge STATIC
   src/pose.cpp
   src/mesh.cpp
   src/mesh_io.cpp
@@ -26,6 +60,7 @@ add_library(fingerforge SHARED
   src/grasp_sets.cpp
   src/printability.cpp
   src/finger_design.cpp
+  src/finger_host.cpp
   src/evaluation.cpp
   src/design.cpp
   src/physics_checks.cpp
@@ -42,17 +77,12 @@ add_library(fingerforge SHARED
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # clang (the fuzz build) has no such warning
   set_source_files_properties(src/finger_mount.cpp src/solid_boolean.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 endif()
-target_include_directories(fingerforge PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
 target_link_libraries(fingerforge
-  PUBLIC Eigen3::Eigen
+  PUBLIC fingerforge-sdk
   PRIVATE yaml-cpp urdfdom::urdfdom_model TBB::tbb qhull_r nlohmann_json::nlohmann_json OpenVDB::openvdb fcl CGAL::CGAL ${CMAKE_DL_LIBS})
 target_compile_definitions(fingerforge PRIVATE
   FF_PLUGIN_BUILD_DIR="${FF_PLUGIN_BUILD_DIR}" FF_PLUGIN_INSTALL_DIR="${FF_PLUGIN_INSTALL_DIR}"
   FF_GRIPPERS_SOURCE_DIR="${FF_GRIPPERS_SOURCE_DIR}" FF_GRIPPERS_INSTALL_DIR="${FF_GRIPPERS_INSTALL_DIR}")
-set_target_properties(fingerforge PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
-install(TARGETS fingerforge LIBRARY DESTINATION lib)
-install(DIRECTORY include/fingerforge DESTINATION include)
 install(DIRECTORY ${FF_GRIPPERS_SOURCE_DIR}/ DESTINATION share/fingerforge/grippers FILES_MATCHING PATTERN "*.yaml")
 
 add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/alignment_readings.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp cli/replays.cpp cli/html_report.cpp cli/cmd_init.cpp)

@@ -2,7 +2,7 @@
 # compiled once, as object libraries (position independent, hidden like the plugins).
 function(ff_plugin_objects target)
   add_library(${target} OBJECT ${ARGN})
-  target_link_libraries(${target} PRIVATE fingerforge)
+  target_link_libraries(${target} PRIVATE fingerforge-sdk)
   set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden)
 endfunction()
 ff_plugin_objects(ff-pfo-render fingers/pfo-openscad/pfo_render.cpp)

@@ -8,19 +8,20 @@ file(MAKE_DIRECTORY ${FF_TEST_PLUGIN_DIR})
 # Deliberately broken plugins for the registry's refusal tests; kept out of the plugin folder.
 function(ff_test_plugin name)
   add_library(${name} MODULE ${ARGN})
-  target_link_libraries(${name} PRIVATE fingerforge)
+  target_link_libraries(${name} PRIVATE fingerforge-sdk)
   set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${FF_TEST_PLUGIN_DIR})
 endfunction()
 ff_test_plugin(test-plugin-good plugins/good.cpp)
 ff_test_plugin(test-plugin-bad-version plugins/bad_version.cpp)
 ff_test_plugin(test-plugin-bad-size plugins/bad_size.cpp)
+ff_test_plugin(test-plugin-bad-interface plugins/bad_interface.cpp)
 ff_test_plugin(test-plugin-no-entry plugins/no_entry.cpp)
 ff_test_plugin(test-plugin-duplicate plugins/good.cpp)
 # Engines that fail on purpose (fault injection), in their own folder: only the tests load them.
 set(FF_FAULT_PLUGIN_DIR ${CMAKE_BINARY_DIR}/fault-plugins)
 foreach(fault nan throw restless featureless)
   add_library(fault-engine-${fault} MODULE plugins/fault_engine.cpp)
-  target_link_libraries(fault-engine-${fault} PRIVATE fingerforge)
+  target_link_libraries(fault-engine-${fault} PRIVATE fingerforge-sdk)
   target_compile_definitions(fault-engine-${fault} PRIVATE FF_FAULT="${fault}")
   if(fault STREQUAL "featureless")
     target_compile_definitions(fault-engine-${fault} PRIVATE FF_FAULT_FEATURELESS)
@@ -53,10 +54,10 @@ endfunction()
 
 ff_test(unit_tests unit
   unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/depth_image_test.cpp unit/contact_geometry_test.cpp unit/quality_test.cpp
-  unit/number_text_test.cpp unit/contact_reduction_test.cpp unit/friction_anchors_test.cpp unit/record_io_test.cpp unit/grasp_protocol_test.cpp unit/alignment_criterion_test.cpp)
+  unit/sdk_digest_test.cpp unit/number_text_test.cpp unit/contact_reduction_test.cpp unit/friction_anchors_test.cpp unit/record_io_test.cpp unit/grasp_protocol_test.cpp unit/alignment_criterion_test.cpp)
 target_link_libraries(unit_tests PRIVATE fcl)  # FCL: the exact reference of the contact-geometry tests
 ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp physics/contact_physics_test.cpp)
-add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-no-entry test-plugin-duplicate ff-engine-ode ff-fingers-ifm-imprint)
+add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-bad-interface test-plugin-no-entry test-plugin-duplicate ff-engine-ode ff-fingers-ifm-imprint)
 # every engine plugin, built before the tests are listed: the physics tests run once per engine
 # found, and EngineCoverage checks that "found" is every engine this build made
 get_property(ff_engines_built GLOBAL PROPERTY FF_ENGINES_BUILT)
@@ -103,3 +104,9 @@ if(FF_REPORT_ASSETS)
 elseif(DEFINED ENV{CI})
   message(FATAL_ERROR "CI: the report's viewer is not built, so its browser test would not run (bash setup.sh installs its npm packages)")
 endif()
+
+# The plugin SDK from outside: the example plugin (tests/sdk/example-plugin) built against a
+# `cmake --install`ed fingerforge, loaded and run by the program.
+add_test(NAME Sdk.OutOfTreePluginBuildsAgainstTheInstalledSdkAndRuns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Sdk.OutOfTreePluginBuildsAgainstTheInstalledSdkAndRuns PROPERTIES LABELS integration TIMEOUT 600)

@@ -10,7 +10,7 @@
 #include "common.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/mesh_io.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/quality.hpp"
 #include "progress.hpp"
 #include "report_json.hpp"
@@ -63,8 +63,8 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
   // grasps.csv, and the rates per axis, per group and in total, under each reading: strict, the
   // scenario's free axes, the public code's weights (alignment_criterion.hpp)
   const AlignmentSpec& A = session.scenario.alignment;
-  const std::vector<AlignmentReading> readings = A.readings();
-  const AlignmentReading criterion = A.criterion();
+  const std::vector<AlignmentReading> readings = alignment_readings(A);
+  const AlignmentReading criterion = alignment_criterion(A);
   const std::optional<Pose> expected = session.simulator->expected_pose();
   const auto by_reading = outcomes_by_reading(records, expected, readings);
   const std::size_t R = readings.size();

@@ -13,10 +13,10 @@
 #include "alignment_readings.hpp"
 #include "common.hpp"
 #include "fingerforge/engine_features.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/mesh_io.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/physics_checks.hpp"
 #include "progress.hpp"
 #include "html_report.hpp"
@@ -86,7 +86,7 @@ Command add_compare_command(CLI::App& app) {
             std::vector<PerEngine> runs;
             // every engine judged by each reading (strict, the scenario's free axes, code weights)
             // against its own nominal grasp
-            const std::vector<AlignmentReading> readings = s.alignment.readings();
+            const std::vector<AlignmentReading> readings = alignment_readings(s.alignment);
             for (const std::string& name : names) {
               auto engine = Registry::global().create<Engine>(name);
               // Settings belong to the engine that the scenario configures; others run with defaults.
@@ -138,7 +138,7 @@ Command add_compare_command(CLI::App& app) {
                             1e3 * r.wall_s / static_cast<double>(grasps.size()));
               md << row;
             }
-            md << "\nOutcome: " << reading_label(s.alignment.criterion()) << ". Success % under each alignment reading:\n\n| engine";
+            md << "\nOutcome: " << reading_label(alignment_criterion(s.alignment)) << ". Success % under each alignment reading:\n\n| engine";
             for (const AlignmentReading& rd : readings) md << " | " << reading_label(rd);
             md << " |\n|---";
             for (std::size_t k = 0; k < readings.size(); ++k) md << "|---";

@@ -10,7 +10,7 @@
 #include "align_experiment.hpp"
 #include "common.hpp"
 #include "fingerforge/design.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingers_json.hpp"
 #include "html_report.hpp"

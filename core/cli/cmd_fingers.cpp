@@ -4,9 +4,9 @@
 #include <filesystem>
 
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/finger_mount.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "fingerforge/gripper_preset.hpp"
 #include "fingerforge/printability.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -108,7 +108,7 @@ GeneratedFingers mounted_fingers(const GeneratedFingers& g, const Scenario& s, n
     TriMesh& m = side == Side::Left ? out.pair.left : out.pair.right;
     m = mount_finger(m, mount_z, *preset->mount);
     PrintCheck& c = side == Side::Left ? out.left_check : out.right_check;
-    c = check_printable(m, s.fingers.ifm.cell_m);
+    c = check_printable(m, s.fingers.wall_check_cell_m);
     MountCheck& mc = checks[side == Side::Left ? 0 : 1];
     mc = check_mount(m, mount_z, *preset->mount);
     std::string problems = c.topology.closed() && c.topology.consistently_oriented() && c.self_intersections == 0
@@ -155,8 +155,8 @@ Command add_fingers_command(CLI::App& app) {
             const FingerChoice choice = choose_fingers(*opt, s, object);
             GeneratedFingers g = choice.fingers;
             if (!choice.method) {  // base shapes: still checked like generated ones
-              g.left_check = check_printable(g.pair.left, s.fingers.ifm.cell_m);
-              g.right_check = check_printable(g.pair.right, s.fingers.ifm.cell_m);
+              g.left_check = check_printable(g.pair.left, s.fingers.wall_check_cell_m);
+              g.right_check = check_printable(g.pair.right, s.fingers.wall_check_cell_m);
             }
             const std::filesystem::path dir = *out;
             const nlohmann::json report = write_finger_files(g, s, dir);

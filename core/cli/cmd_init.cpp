@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/gripper_preset.hpp"
 #include "fingerforge/mesh_io.hpp"

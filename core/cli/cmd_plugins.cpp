@@ -15,6 +15,7 @@ Command add_plugins_command(CLI::App& app) {
               for (const auto& p : reg.plugins())
                 out["plugins"].push_back({{"kind", to_string(p.kind)}, {"name", p.name}, {"version", p.version},
                                           {"description", p.description}, {"capabilities", p.capabilities},
+                                          {"aliases", p.aliases}, {"interface_version", interface_version(p.kind)},
                                           {"path", p.path.string()}});
               for (const auto& r : reg.refusals()) out["refused"].push_back({{"path", r.path.string()}, {"reason", r.reason}});
               std::cout << out.dump(2) << '\n';
@@ -22,8 +23,13 @@ Command add_plugins_command(CLI::App& app) {
             }
             std::cout << "plugins found: " << reg.plugins().size() << '\n';
             for (const auto& p : reg.plugins()) {
-              std::cout << "  " << to_string(p.kind) << "  " << p.name << "  " << p.version << "  — " << p.description << '\n'
-                        << "      capabilities:";
+              std::cout << "  " << to_string(p.kind) << "  " << p.name << "  " << p.version << "  — " << p.description << '\n';
+              if (!p.aliases.empty()) {
+                std::cout << "      also:";
+                for (const auto& a : p.aliases) std::cout << ' ' << a;
+                std::cout << '\n';
+              }
+              std::cout << "      " << to_string(p.kind) << " interface " << interface_version(p.kind) << ", capabilities:";
               for (const auto& c : p.capabilities) std::cout << ' ' << c;
               std::cout << "\n      path: " << p.path.string() << '\n';
             }

@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/meshes.hpp"

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/registry.hpp"

@@ -1,7 +1,7 @@
 // `fingerforge validate SCENARIO`: parses and checks a scenario, loads its solids and prints
 // the figures a user checks against their task (sizes in mm, mass in g, stroke, force, grasps).
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/finger_design.hpp"
 #include "fingerforge/fingers.hpp"
 #include "fingerforge/grasp.hpp"
@@ -33,7 +33,7 @@ Command add_validate_command(CLI::App& app) {
             if (!reg.names(PluginKind::Engine).empty()) reg.require(PluginKind::Engine, s.engine.name);
             if (!reg.names(PluginKind::Fingers).empty()) {
               try {
-                reg.require(PluginKind::Fingers, finger_plugin_name(s.fingers.method));
+                reg.require(PluginKind::Fingers, s.fingers.method);
               } catch (const InputError& e) {
                 throw InputError(s.file.string() + ": fingers.method: " + e.what());
               }

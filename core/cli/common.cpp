@@ -1,6 +1,6 @@
 #include "common.hpp"
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/units.hpp"
 
 namespace ff::cli {

@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/meshes.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "replays.hpp"
 #include "svg_plot.hpp"
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "common.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "mpi_run.hpp"
 #include "shard.hpp"

@@ -32,7 +32,7 @@ void MpiScope::finalize() {}
 
 #include "common.hpp"
 #include "fingerforge/batch_runner.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/record_io.hpp"
 

@@ -1,8 +1,8 @@
 #include "session.hpp"
 
 #include "fingerforge/engine_features.hpp"
-#include "fingerforge/error.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/error.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"

@@ -6,9 +6,9 @@
 #include <fstream>
 #include <map>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/record_io.hpp"
 
 #ifndef FF_BUILD_ID

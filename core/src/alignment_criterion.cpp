@@ -24,24 +24,6 @@ double twist_angle(const Eigen::Quaterniond& q, const Vec3& a) {
 
 }  // namespace
 
-int tcp_axis_index(const std::string& name) {
-  for (std::size_t i = 0; i < kTcpAxes.size(); ++i)
-    if (name == kTcpAxes[i]) return static_cast<int>(i);
-  return -1;
-}
-
-bool FreeAxes::any() const { return std::find(axis.begin(), axis.end(), true) != axis.end(); }
-
-std::string FreeAxes::text() const {
-  std::string t;
-  for (std::size_t i = 0; i < axis.size(); ++i)
-    if (axis[i]) {
-      if (!t.empty()) t += ' ';
-      t += kTcpAxes[i];
-    }
-  return t.empty() ? "none" : t;
-}
-
 AlignmentError alignment_error(const Pose& X_TO_expected, const Pose& X_TO_final, const FreeAxes& free, const Vec3& p_OR) {
   AlignmentError e;
   Vec3 dp_T = X_TO_final * p_OR - X_TO_expected * p_OR;
@@ -89,17 +71,17 @@ bool AlignmentReading::aligned(const AlignmentError& e) const {
   return inclusive ? d <= epsilon : d < epsilon;
 }
 
-AlignmentReading AlignmentSpec::criterion() const {
-  // named as the reading of readings() it equals
-  if (weights == "code") return {"code", free, 1.0, 1.0, epsilon, true, p_OR};
-  return {free.any() ? "free" : "strict", free, w_lin, w_ang, epsilon, false, p_OR};
+AlignmentReading alignment_criterion(const AlignmentSpec& spec) {
+  // named as the reading of alignment_readings() it equals
+  if (spec.weights == "code") return {"code", spec.free, 1.0, 1.0, spec.epsilon, true, spec.p_OR};
+  return {spec.free.any() ? "free" : "strict", spec.free, spec.w_lin, spec.w_ang, spec.epsilon, false, spec.p_OR};
 }
 
-std::vector<AlignmentReading> AlignmentSpec::readings() const {
-  const AlignmentReading c = criterion();
-  std::vector<AlignmentReading> r{{"strict", FreeAxes{}, c.w_lin, c.w_ang, epsilon, c.inclusive, p_OR}};
-  if (free.any()) r.push_back({"free", free, c.w_lin, c.w_ang, epsilon, c.inclusive, p_OR});
-  r.push_back({"code", free, 1.0, 1.0, epsilon, true, p_OR});
+std::vector<AlignmentReading> alignment_readings(const AlignmentSpec& spec) {
+  const AlignmentReading c = alignment_criterion(spec);
+  std::vector<AlignmentReading> r{{"strict", FreeAxes{}, c.w_lin, c.w_ang, spec.epsilon, c.inclusive, spec.p_OR}};
+  if (spec.free.any()) r.push_back({"free", spec.free, c.w_lin, c.w_ang, spec.epsilon, c.inclusive, spec.p_OR});
+  r.push_back({"code", spec.free, 1.0, 1.0, spec.epsilon, true, spec.p_OR});
   return r;
 }
 

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fingerforge/batch_runner.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 
 namespace ff {

@@ -1,6 +1,6 @@
 #include "fingerforge/engine_features.hpp"
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 namespace ff {
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <optional>
 
-#include "fingerforge/contact_reduction.hpp"
+#include "fingerforge/sdk/contact_reduction.hpp"
 
 namespace ff {
 namespace {

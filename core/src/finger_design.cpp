@@ -3,47 +3,11 @@
 #include <cmath>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/finger_host.hpp"
+#include "fingerforge/sdk/error.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 
 namespace ff {
-namespace {
-
-std::string known_names(const std::vector<ParamSpec>& specs) {
-  std::string out;
-  for (const auto& p : specs) out += (out.empty() ? "" : ", ") + p.name + (p.unit.empty() ? "" : " [" + p.unit + "]");
-  return out.empty() ? "(none)" : out;
-}
-
-}  // namespace
-
-std::string finger_plugin_name(const std::string& method) {
-  if (method == "pfo") return "pfo-openscad";
-  if (method == "ifm") return "ifm-imprint";
-  return method;
-}
-
-std::vector<ParamSpec> apply_overrides(std::vector<ParamSpec> defaults, const std::vector<ParamSpec>& overrides,
-                                       const std::string& where) {
-  for (const ParamSpec& o : overrides) {
-    bool found = false;
-    for (ParamSpec& d : defaults) {
-      if (d.name != o.name) continue;
-      if (d.unit != o.unit)
-        throw InputError(where + "." + o.name + (o.unit.empty() ? "" : "_" + o.unit) + ": parameter '" + o.name +
-                         "' is in " + (d.unit.empty() ? "no unit (write the key without a suffix)" : d.unit) +
-                         (d.unit.empty() ? "" : " (write the key as " + d.name + "_" + d.unit + ")"));
-      d.start = o.start;
-      d.min = o.min;
-      d.max = o.max;
-      d.fixed = o.fixed;
-      found = true;
-    }
-    if (!found) throw InputError(where + ": unknown parameter '" + o.name + "'; known: " + known_names(defaults));
-  }
-  return defaults;
-}
-
 ParamValues resolve_values(const std::vector<ParamSpec>& specs, const ParamValues& given) {
   ParamValues out;
   for (const auto& p : specs) out[p.name] = p.start;
@@ -51,7 +15,7 @@ ParamValues resolve_values(const std::vector<ParamSpec>& specs, const ParamValue
     const ParamSpec* spec = nullptr;
     for (const auto& p : specs)
       if (p.name == name) spec = &p;
-    if (!spec) throw InputError("parameter '" + name + "' is not one of this method's: " + known_names(specs));
+    if (!spec) throw InputError("parameter '" + name + "' is not one of this method's: " + parameter_names(specs));
     if (!std::isfinite(v)) throw InvalidDesign("parameter " + name + " = " + std::to_string(v) + " is not a number");
     if (spec->fixed && v != spec->start) {
       std::ostringstream o;
@@ -84,7 +48,8 @@ ParamValues parse_param_terms(const std::vector<std::string>& terms) {
 
 FingerMethod load_finger_method(const Registry& registry, const Scenario& s, const std::string& method) {
   FingerMethod m;
-  m.plugin = finger_plugin_name(method);
+  m.plugin = registry.require(PluginKind::Fingers, method).name;  // "pfo" → "pfo-openscad": aliases are the plugins'
+
   m.generator = registry.create<FingerGenerator>(m.plugin);
   m.params = m.generator->parameters(s);
   return m;
@@ -96,6 +61,7 @@ GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s,
   req.scenario = &s;
   req.object = &object;
   req.values = resolve_values(method.params, values);
+  req.host = &core_finger_host();
   GeneratedFingers g;
   g.pair = method.generator->generate(req);
   g.pair.method = method.plugin;
@@ -105,9 +71,8 @@ GeneratedFingers generate_fingers(const FingerMethod& method, const Scenario& s,
   for (const auto& [k, v] : req.values) d << ' ' << k << '=' << v;
   g.pair.description = d.str();
   set_mounts(g.pair, s);
-  const double cell = s.fingers.ifm.cell_m;
-  g.left_check = check_printable(g.pair.left, cell);
-  g.right_check = check_printable(g.pair.right, cell);
+  g.left_check = check_printable(g.pair.left, s.fingers.wall_check_cell_m);
+  g.right_check = check_printable(g.pair.right, s.fingers.wall_check_cell_m);
   for (Side side : {Side::Left, Side::Right}) {
     const PrintCheck& c = side == Side::Left ? g.left_check : g.right_check;
     const std::string problems = c.problems(s.fingers.min_wall_m);

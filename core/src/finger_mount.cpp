@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "cgal_mesh.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 
 namespace ff {
 

@@ -1,10 +1,6 @@
 #include "fingerforge/fingers.hpp"
 
-#include <numbers>
-
 namespace ff {
-
-const char* to_string(Side s) { return s == Side::Left ? "left" : "right"; }
 
 TriMesh finger_shape_mesh(const FingerShape& f) {
   if (f.kind == FingerShape::Kind::Block) {
@@ -32,20 +28,6 @@ FingerPair base_fingers(const Scenario& s) {
   p.method = "base";
   set_mounts(p, s);
   return p;
-}
-
-Pose X_TF_open(const Scenario& s, Side side) {
-  const double gap_open = s.gripper.closed_gap_m + s.gripper.stroke_m;
-  Pose X = Pose::Identity();
-  if (side == Side::Right) X.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitZ()).toRotationMatrix();
-  X.translation() = Vec3(side == Side::Left ? -gap_open / 2 : gap_open / 2, 0, s.fingers.tcp_depth_m);
-  return X;
-}
-
-Pose X_TF_closed(const Scenario& s, Side side, double travel_m) {
-  Pose X_FFc = Pose::Identity();  // fingers close along their own +x_F
-  X_FFc.translation() = Vec3(travel_m, 0, 0);
-  return X_TF_open(s, side) * X_FFc;
 }
 
 }  // namespace ff

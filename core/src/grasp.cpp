@@ -18,7 +18,7 @@
 #include "fingerforge/field_contacts.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/record_io.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
 
@@ -31,25 +31,6 @@ const char* to_string(Outcome o) {
     case Outcome::Failure: return "failure";
   }
   return "?";
-}
-
-const char* to_string(BodyRole r) {
-  switch (r) {
-    case BodyRole::Fixture: return "fixture";
-    case BodyRole::Object: return "object";
-    case BodyRole::GripperBase: return "gripper-base";
-    case BodyRole::FingerLeft: return "finger-left";
-    case BodyRole::FingerRight: return "finger-right";
-  }
-  return "?";
-}
-
-double ContactMaterial::mu(BodyRole a, BodyRole b) const {
-  auto is_finger = [](BodyRole r) { return r == BodyRole::FingerLeft || r == BodyRole::FingerRight; };
-  if ((is_finger(a) && b == BodyRole::Object) || (is_finger(b) && a == BodyRole::Object)) return mu_finger_object;
-  if ((a == BodyRole::Object && b == BodyRole::Fixture) || (b == BodyRole::Object && a == BodyRole::Fixture))
-    return mu_object_fixture;
-  return mu_other;
 }
 
 Pose offset_pose(const Vec3& p, const Vec3& w) {
@@ -266,7 +247,7 @@ class GraspRun {
     // nominal grasp failed and no grasp can be called aligned.
     if (!expected) return Ending{Outcome::Misaligned, nominal_known ? "no expected pose: the nominal grasp fails" : ""};
     // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
-    const AlignmentReading criterion = s_.alignment.criterion();
+    const AlignmentReading criterion = alignment_criterion(s_.alignment);
     const AlignmentError err = criterion.error(*expected, rec_.X_TO_final);
     rec_.error_mm = err.mm;
     rec_.error_deg = err.deg;

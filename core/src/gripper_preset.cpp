@@ -3,7 +3,7 @@
 #include <cstdlib>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/units.hpp"
 #include "scenario_fields.hpp"

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <unordered_map>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 namespace ff {
 namespace {
@@ -55,17 +55,6 @@ std::size_t weld(TriMesh& mesh) {
   mesh.vertices = std::move(verts);
   mesh.triangles = std::move(tris);
   return dropped;
-}
-
-Aabb bounding_box(const TriMesh& mesh) {
-  Aabb box;
-  if (mesh.vertices.empty()) return box;
-  box.min = box.max = mesh.vertices.front();
-  for (const Vec3& v : mesh.vertices) {
-    box.min = box.min.cwiseMin(v);
-    box.max = box.max.cwiseMax(v);
-  }
-  return box;
 }
 
 double surface_area(const TriMesh& mesh) {
@@ -139,14 +128,6 @@ MassProperties mass_properties(const TriMesh& mesh, double mass_kg) {
   const Mat3 second_com = second - vol * mp.p_com * mp.p_com.transpose();
   mp.I_com = rho * (second_com.trace() * Mat3::Identity() - second_com);
   return mp;
-}
-
-void transform(TriMesh& mesh, const Pose& X) {
-  for (Vec3& v : mesh.vertices) v = X * v;
-}
-
-void scale(TriMesh& mesh, double factor) {
-  for (Vec3& v : mesh.vertices) v *= factor;
 }
 
 void append(TriMesh& a, const TriMesh& b) {

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/units.hpp"
 
 namespace ff {

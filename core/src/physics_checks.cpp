@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "fingerforge/field_contacts.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 
 namespace ff {
 namespace {
@@ -84,10 +84,7 @@ std::vector<PhysicsCheck> analytic_checks(const Engine& engine, const std::map<s
     // Regularized friction creeps at v = vt·tanθ/μ (μ·N·v/vt balancing the slope), measured
     // between 0.5 s and 1 s, after the transient.
     const double th = theta_star - three;
-    auto all = engine.default_settings();
-    for (const auto& [k, v] : settings) all[k] = v;
-    const auto it = all.find("transition_velocity_mm_s");
-    const double vt = it == all.end() ? 0 : parse_number(it->second).value_or(0) * 1e-3;
+    const double vt = engine.friction_transition_velocity_m_s(settings);  // the engine's own setting, whatever its name
     const Run r = run(engine, scene(th, true, settings), 1.0);
     const double v = (r.displacement.norm() - r.displacement_half.norm()) / 0.5, v_exp = vt * std::tan(th) / kMu;
     out.push_back({"incline θ*−3° (18.8°): creep speed vt·tanθ/μ", v * 1e3, v_exp * 1e3, 0.3 * v_exp * 1e3, "mm/s"});

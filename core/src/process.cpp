@@ -10,7 +10,7 @@
 #include <chrono>
 #include <cstring>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 extern char** environ;
 

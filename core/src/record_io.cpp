@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 namespace ff {
 

@@ -7,9 +7,21 @@
 #include <cstring>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/error.hpp"
+#include "fingerforge/sdk/fingers.hpp"
+#include "fingerforge/sdk/optimizer.hpp"
 
 namespace ff {
+
+std::uint32_t interface_version(PluginKind k) {
+  switch (k) {
+    case PluginKind::Engine: return FF_SDK_ENGINE_VERSION;
+    case PluginKind::Fingers: return FF_SDK_FINGERS_VERSION;
+    case PluginKind::Optimizer: return FF_SDK_OPTIMIZER_VERSION;
+  }
+  return 0;
+}
 
 const char* to_string(PluginKind k) {
   switch (k) {
@@ -96,6 +108,11 @@ bool Registry::load(const std::filesystem::path& file) {
         << sizeof(ff_plugin_descriptor) << "; rebuild the plugin against this fingerforge";
   } else if (d->kind != FF_PLUGIN_ENGINE && d->kind != FF_PLUGIN_FINGERS && d->kind != FF_PLUGIN_OPTIMIZER) {
     why << "unknown plugin kind " << d->kind << "; engine (1), fingers (2) or optimizer (3) expected";
+  } else if (d->interface_version != interface_version(static_cast<PluginKind>(d->kind))) {
+    const auto k = static_cast<PluginKind>(d->kind);
+    why << "built against version " << d->interface_version << " of the " << to_string(k)
+        << " interface, but this fingerforge has version " << interface_version(k)
+        << " (fingerforge/sdk/); rebuild the plugin against this fingerforge's SDK";
   } else if (!d->name || !*d->name || !d->create || !d->destroy) {
     why << "descriptor lacks a name or a factory";
   }
@@ -104,20 +121,24 @@ bool Registry::load(const std::filesystem::path& file) {
     return refuse(why.str());
   }
   const auto kind = static_cast<PluginKind>(d->kind);
-  if (const PluginInfo* other = find(kind, d->name)) {
-    // the message is built before dlclose: the descriptor's strings live in the closed library
-    const std::string reason = std::string("duplicate ") + to_string(kind) + " plugin '" + d->name +
-                               "': already loaded from " + other->path.string() + "; this copy at " + file.string() +
-                               " is ignored";
-    dlclose(h);
-    return refuse(reason);
-  }
+  std::vector<std::string> names{d->name};
+  for (const char* const* a = d->aliases; a && *a; ++a) names.emplace_back(*a);
+  for (const std::string& n : names)
+    if (const PluginInfo* other = find(kind, n)) {
+      // the message is built before dlclose: the descriptor's strings live in the closed library
+      const std::string reason = std::string("duplicate ") + to_string(kind) + " plugin name '" + n +
+                                 "': already taken by '" + other->name + "' from " + other->path.string() +
+                                 "; the plugin '" + d->name + "' at " + file.string() + " is ignored";
+      dlclose(h);
+      return refuse(reason);
+    }
   PluginInfo info;
   info.kind = kind;
   info.name = d->name;
   info.version = d->version ? d->version : "";
   info.description = d->description ? d->description : "";
   for (const char* const* c = d->capabilities; c && *c; ++c) info.capabilities.emplace_back(*c);
+  info.aliases.assign(names.begin() + 1, names.end());
   info.path = file;
   info.descriptor = d;
   plugins_.push_back(std::move(info));
@@ -127,7 +148,8 @@ bool Registry::load(const std::filesystem::path& file) {
 
 const PluginInfo* Registry::find(PluginKind kind, const std::string& name) const {
   for (const auto& p : plugins_)
-    if (p.kind == kind && p.name == name) return &p;
+    if (p.kind == kind && (p.name == name || std::find(p.aliases.begin(), p.aliases.end(), name) != p.aliases.end()))
+      return &p;
   return nullptr;
 }
 
@@ -141,7 +163,12 @@ std::vector<std::string> Registry::names(PluginKind kind) const {
 const PluginInfo& Registry::require(PluginKind kind, const std::string& name) const {
   if (const PluginInfo* p = find(kind, name)) return *p;
   std::string known;
-  for (const auto& n : names(kind)) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& p : plugins_) {
+    if (p.kind != kind) continue;
+    known += (known.empty() ? "" : ", ") + p.name;
+    for (std::size_t i = 0; i < p.aliases.size(); ++i) known += (i ? ", " : " (also ") + p.aliases[i];
+    if (!p.aliases.empty()) known += ")";
+  }
   throw InputError(std::string("unknown ") + to_string(kind) + " '" + name + "'; known: " +
                    (known.empty() ? "(none found; see `fingerforge plugins`)" : known));
 }

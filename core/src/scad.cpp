@@ -8,20 +8,11 @@
 #include <sstream>
 
 #include "fingerforge/content_hash.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/process.hpp"
 
 namespace ff {
-namespace {
-
-}  // namespace
-
-std::string scad_number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::filesystem::path cache_dir() {
   if (const char* d = std::getenv("FINGERFORGE_CACHE"); d && *d) return d;
@@ -48,15 +39,6 @@ std::filesystem::path render_scad(const std::filesystem::path& script, const std
   std::map<std::string, std::string> defines;
   for (const auto& [k, v] : numbers) defines[k] = scad_number(v);
   return render_scad_expr(script, defines, timeout_s);
-}
-
-std::string scad_string(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::filesystem::path render_scad_expr(const std::filesystem::path& script, const std::map<std::string, std::string>& defines,

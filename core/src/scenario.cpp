@@ -6,7 +6,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/units.hpp"
 #include "fingerforge/gripper_preset.hpp"
@@ -17,16 +17,6 @@ namespace ff {
 
 using yaml::Fields;
 using namespace units;
-
-const char* to_string(FingerShape::Kind k) { return k == FingerShape::Kind::Block ? "block" : "round"; }
-
-int SweepAxis::samples() const { return static_cast<int>(std::floor((max - min) / step + 1e-9)) + 1; }
-
-int Scenario::sweep_grasp_count() const {
-  int n = 0;
-  for (const auto& s : sweeps) n += s.samples();
-  return n;
-}
 
 FingerShape read_shape(Fields f) {
   FingerShape s;
@@ -249,6 +239,7 @@ void read_fingers(Fields& f, Scenario& s, const std::filesystem::path& dir) {
   s.fingers.tcp_depth_m = f.number_in("tcp_depth_mm", 0, 1000, 10.0) * kMmToM;
   s.fingers.method = f.string("method", "pfo");
   s.fingers.min_wall_m = f.number_in("min_wall_mm", 0.1, 100, 1.0) * kMmToM;
+  s.fingers.wall_check_cell_m = f.number_in("wall_check_cell_mm", 0.05, 5, 0.5) * kMmToM;
   if (f.has("pfo")) {
     Fields pf = f.map("pfo");
     PfoSpec pfo;

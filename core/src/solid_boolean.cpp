@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "cgal_mesh.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 
 namespace ff {
 

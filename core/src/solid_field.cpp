@@ -15,7 +15,7 @@
 #include <mutex>
 #include <limits>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 namespace ff {
 

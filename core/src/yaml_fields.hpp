@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 
 namespace ff::yaml {
 

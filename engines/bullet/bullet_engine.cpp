@@ -19,11 +19,11 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "fingerforge/engine_api.hpp"
-#include "fingerforge/finger_coupling.hpp"
-#include "fingerforge/friction_anchors.hpp"
-#include "fingerforge/number_text.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/finger_coupling.hpp"
+#include "fingerforge/sdk/friction_anchors.hpp"
+#include "fingerforge/sdk/number_text.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 

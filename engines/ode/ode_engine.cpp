@@ -14,10 +14,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "fingerforge/engine_api.hpp"
-#include "fingerforge/finger_coupling.hpp"
-#include "fingerforge/number_text.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/finger_coupling.hpp"
+#include "fingerforge/sdk/number_text.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 
@@ -250,7 +250,7 @@ class OdeWorld final : public World {
   }
 
   void drive_fingers() {
-    // The rack (fingerforge/finger_coupling.hpp); its force pushes the leading finger back and
+    // The rack (fingerforge/sdk/finger_coupling.hpp); its force pushes the leading finger back and
     // the lagging one on, with the base taking the reaction.
     const RackDrive r = rack_drive(motor_speed_, set_.coupling_gain, set_.coupling_stiffness, set_.coupling_damping,
                                    finger_position(0), finger_position(1), dJointGetSliderPositionRate(slider_[0]),

@@ -36,12 +36,12 @@
 #include <map>
 #include <stdexcept>
 
-#include "fingerforge/contact_reduction.hpp"
-#include "fingerforge/friction_anchors.hpp"
-#include "fingerforge/engine_api.hpp"
-#include "fingerforge/finger_coupling.hpp"
-#include "fingerforge/number_text.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/contact_reduction.hpp"
+#include "fingerforge/sdk/friction_anchors.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/finger_coupling.hpp"
+#include "fingerforge/sdk/number_text.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 
@@ -508,6 +508,9 @@ void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spatial
 class SimbodyEngine final : public ff::Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
+  double friction_transition_velocity_m_s(const std::map<std::string, std::string>& settings) const override {
+    return Settings(settings).transition_velocity;  // used by the regularized branch only; Simbody sticks (stick spring)
+  }
   std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, Coulomb friction with a stick spring)"; }
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override {
     Settings check(d.settings);  // throws std::invalid_argument naming a bad setting

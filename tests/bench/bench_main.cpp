@@ -27,7 +27,7 @@
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/meshes.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;

@@ -8,7 +8,7 @@
 #include <fstream>
 #include <string>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/scenario.hpp"
 #include "fuzz_files.hpp"
 

@@ -7,9 +7,9 @@
 #include <map>
 #include <numbers>
 
-#include "fingerforge/engine_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/field_contacts.hpp"
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/registry.hpp"
 #include "engine_test.hpp"
 

@@ -1,7 +1,7 @@
 // A plugin whose descriptor layout differs (an older header with fewer fields).
 #include <cstdint>
 
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 struct OldDescriptor {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "fingerforge/engine_api.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 

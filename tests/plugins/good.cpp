@@ -1,5 +1,5 @@
 // A valid (if useless) optimizer plugin: the registry must accept it.
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/optimizer.hpp"
 
 namespace {
 struct Nothing {};

@@ -104,15 +104,15 @@ TEST(AlignmentCriterion, AxisErrorsAreThePartsAlongAndAboutEachAxis) {
 TEST(AlignmentCriterion, ReadingsWeighAndCompareAsTheyDeclare) {
   AlignmentSpec spec;  // the paper: 1/mm, 0.25/deg, < 1
   spec.free = free_of({"z"});
-  const AlignmentReading paper = spec.criterion();
+  const AlignmentReading paper = alignment_criterion(spec);
   EXPECT_FALSE(paper.aligned(AlignmentError{0.5, 4.0}));   // 4° · 0.25 = 1, not < 1
   EXPECT_TRUE(paper.aligned(AlignmentError{0.5, 3.9}));
   EXPECT_FALSE(paper.aligned(AlignmentError{1.0, 0.0}));
   spec.weights = "code";
-  const AlignmentReading code = spec.criterion();
+  const AlignmentReading code = alignment_criterion(spec);
   EXPECT_TRUE(code.aligned(AlignmentError{1.0, 1.0}));    // ≤ 1
   EXPECT_FALSE(code.aligned(AlignmentError{0.5, 1.01}));  // 1/deg
-  const auto r = spec.readings();
+  const auto r = alignment_readings(spec);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(r[0].name, "strict");
   EXPECT_FALSE(r[0].free.any());
@@ -120,7 +120,7 @@ TEST(AlignmentCriterion, ReadingsWeighAndCompareAsTheyDeclare) {
   EXPECT_EQ(r[1].free.text(), "z");
   EXPECT_EQ(r[2].name, "code");
   EXPECT_EQ(spec.free.text(), "z");
-  EXPECT_EQ(AlignmentSpec{}.readings().size(), 2u);  // no free axes: strict and code only
+  EXPECT_EQ(alignment_readings(AlignmentSpec{}).size(), 2u);  // no free axes: strict and code only
   // a grasp 5 mm off along the free axis and 0.5 mm across it: aligned with z free, not strictly
   const Pose X = moved(Vec3(0.0005, 0, 0.005), Mat3::Identity());
   EXPECT_TRUE(r[1].aligned(expected_pose(), X));
@@ -150,7 +150,7 @@ TEST(AlignmentCriterion, PositionIsMeasuredAtTheReferencePoint) {
   EXPECT_NEAR(axis_errors(X_TO_e, X_TO_f, p_OR)[0] + axis_errors(X_TO_e, X_TO_f, p_OR)[1], 0.0, 1e-9);
   AlignmentSpec spec;
   spec.p_OR = p_OR;
-  for (const AlignmentReading& r : spec.readings()) EXPECT_NEAR(r.error(X_TO_e, X_TO_f).mm, 0.0, 1e-9) << r.name;
+  for (const AlignmentReading& r : alignment_readings(spec)) EXPECT_NEAR(r.error(X_TO_e, X_TO_f).mm, 0.0, 1e-9) << r.name;
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "fingerforge/contact_reduction.hpp"
+#include "fingerforge/sdk/contact_reduction.hpp"
 #include "fingerforge/pose.hpp"
 
 using namespace ff;

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "fingerforge/finger_mount.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "fingerforge/gripper_preset.hpp"
 #include "fingerforge/mesh.hpp"
 #include "fingerforge/printability.hpp"

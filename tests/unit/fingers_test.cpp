@@ -8,7 +8,7 @@
 #include <set>
 
 #include "fingerforge/depth_image.hpp"
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/finger_design.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/mesh_io.hpp"

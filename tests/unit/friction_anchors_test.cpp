@@ -1,7 +1,7 @@
 // FrictionAnchors: where contact samples stuck, kept per (pair, sample) across steps.
 #include <gtest/gtest.h>
 
-#include "fingerforge/friction_anchors.hpp"
+#include "fingerforge/sdk/friction_anchors.hpp"
 
 using namespace ff;
 

@@ -13,7 +13,7 @@
 #include <limits>
 #include <vector>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "test_support.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh.hpp"
 
 using namespace ff;

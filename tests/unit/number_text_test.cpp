@@ -1,7 +1,7 @@
 // Numbers and lists given as text: engine settings, --param, --offset, --engines, --axes.
 #include <gtest/gtest.h>
 
-#include "fingerforge/number_text.hpp"
+#include "fingerforge/sdk/number_text.hpp"
 
 using namespace ff;
 

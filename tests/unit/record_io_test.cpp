@@ -7,7 +7,7 @@
 #include <cstring>
 #include <random>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/record_io.hpp"
 
 namespace {

@@ -4,9 +4,10 @@
 
 #include <fstream>
 
-#include "fingerforge/engine_api.hpp"
-#include "fingerforge/error.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/error.hpp"
+#include "fingerforge/sdk/fingers.hpp"
+#include "fingerforge/sdk/optimizer.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;
@@ -38,6 +39,24 @@ TEST(Registry, VersionMismatchRefusedNamingBothVersions) {
   EXPECT_NE(x->reason.find("version " + std::to_string(FINGERFORGE_PLUGIN_API_VERSION)), std::string::npos) << x->reason;
 }
 
+// A plugin with this fingerforge's descriptor but built against another version of its kind's
+// interface would call through a stale vtable: refused, naming the interface and both versions.
+TEST(Registry, InterfaceVersionMismatchRefusedNamingTheInterfaceAndBothVersions) {
+  Registry r;
+  EXPECT_FALSE(r.load(plugin("test-plugin-bad-interface")));
+  const PluginRefusal* x = refusal_for(r, plugin("test-plugin-bad-interface"));
+  ASSERT_NE(x, nullptr);
+  EXPECT_NE(x->reason.find("version " + std::to_string(FF_SDK_ENGINE_VERSION + 1) + " of the engine interface"), std::string::npos)
+      << x->reason;
+  EXPECT_NE(x->reason.find("this fingerforge has version " + std::to_string(FF_SDK_ENGINE_VERSION)), std::string::npos)
+      << x->reason;
+  EXPECT_EQ(r.find(PluginKind::Engine, "stale-engine"), nullptr);
+  // each kind is checked against its own interface's version
+  EXPECT_EQ(interface_version(PluginKind::Engine), FF_SDK_ENGINE_VERSION);
+  EXPECT_EQ(interface_version(PluginKind::Fingers), FF_SDK_FINGERS_VERSION);
+  EXPECT_EQ(interface_version(PluginKind::Optimizer), FF_SDK_OPTIMIZER_VERSION);
+}
+
 TEST(Registry, DescriptorSizeMismatchRefused) {
   Registry r;
   EXPECT_FALSE(r.load(plugin("test-plugin-bad-size")));
@@ -63,7 +82,7 @@ TEST(Registry, ScanLoadsGoodOnesAndRefusesTheRest) {
   Registry r;
   r.scan({FF_TEST_PLUGIN_DIR});
   EXPECT_EQ(r.plugins().size(), 1u);  // good; its copy "duplicate" is refused
-  EXPECT_EQ(r.refusals().size(), 4u);
+  EXPECT_EQ(r.refusals().size(), 5u);  // bad version, bad size, bad interface, no entry, duplicate
   const PluginRefusal* dup = refusal_for(r, plugin("test-plugin-good"));
   const PluginRefusal* dup2 = refusal_for(r, plugin("test-plugin-duplicate"));
   const PluginRefusal* d = dup ? dup : dup2;
@@ -102,4 +121,27 @@ TEST(Registry, CreateFindsThePluginOfTheInterfacesKindOnly) {
   }
   EXPECT_NE(r.create<FingerGenerator>("ifm-imprint").get(), nullptr);
   EXPECT_NE(r.create<Engine>("ode").get(), nullptr);
+}
+
+// Method names are the plugins' own: `pfo` and `ifm` are aliases the two generators declare,
+// not names core knows. An alias finds its plugin, is listed with it, and cannot be taken twice.
+TEST(Registry, AliasesDeclaredByPluginsFindThem) {
+  Registry r;
+  const std::filesystem::path dir = std::filesystem::path(FF_BINARY_DIR) / "plugins";
+  ASSERT_TRUE(r.load(dir / "ff-fingers-ifm-imprint.so"));
+  const PluginInfo* by_alias = r.find(PluginKind::Fingers, "ifm");
+  ASSERT_NE(by_alias, nullptr);
+  EXPECT_EQ(by_alias->name, "ifm-imprint");
+  EXPECT_EQ(by_alias->aliases, std::vector<std::string>{"ifm"});
+  EXPECT_EQ(r.find(PluginKind::Engine, "ifm"), nullptr);  // per kind
+  EXPECT_EQ(r.find(PluginKind::Fingers, "pfo"), nullptr);  // not loaded here: no name of core's own
+  try {
+    r.require(PluginKind::Fingers, "nope");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ifm-imprint (also ifm)"), std::string::npos) << e.what();
+  }
+  EXPECT_NE(r.create<FingerGenerator>("ifm").get(), nullptr);
+  // a second copy claims the same name and alias: refused
+  EXPECT_FALSE(r.load(dir / "ff-fingers-ifm-imprint.so"));
 }

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "fingerforge/error.hpp"
+#include "fingerforge/sdk/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/gripper_preset.hpp"
 #include "fingerforge/scenario.hpp"
@@ -248,7 +248,7 @@ TEST(Scenario, AlignmentFreeAxesAndWeights) {
   Scenario s = parse_scenario(with_alignment("{free: [y, thy], weights: code}"), test::scenario("cube"));
   EXPECT_EQ(s.alignment.free.text(), "y thy");
   EXPECT_EQ(s.alignment.weights, "code");
-  EXPECT_DOUBLE_EQ(s.alignment.criterion().w_ang, 1.0);
+  EXPECT_DOUBLE_EQ(alignment_criterion(s.alignment).w_ang, 1.0);
   s = load_scenario(test::scenario("cube"));
   EXPECT_FALSE(s.alignment.free.any());  // default: the strict test
   EXPECT_EQ(s.alignment.weights, "paper");

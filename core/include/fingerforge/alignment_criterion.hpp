@@ -29,21 +29,9 @@
 #include <vector>
 
 #include "fingerforge/pose.hpp"
+#include "fingerforge/sdk/scenario.hpp"  // FreeAxes, AlignmentSpec, kTcpAxes
 
 namespace ff {
-
-/// TCP-frame axes: translation along x, y, z, rotation about x, y, z (docs/frames.md).
-inline constexpr std::array<const char*, 6> kTcpAxes = {"x", "y", "z", "thx", "thy", "thz"};
-/// Index of an axis name in kTcpAxes, or -1.
-int tcp_axis_index(const std::string& name);
-
-/// The TCP-frame axes an alignment test ignores.
-struct FreeAxes {
-  std::array<bool, 6> axis{};  ///< by kTcpAxes index
-  bool any() const;
-  /// "y thy", or "none".
-  std::string text() const;
-};
 
 struct AlignmentError {
   double mm = 0;   ///< d_lin
@@ -76,22 +64,10 @@ struct AlignmentReading {
   bool aligned(const Pose& X_TO_expected, const Pose& X_TO_final) const { return aligned(error(X_TO_expected, X_TO_final)); }
 };
 
-/// The scenario's alignment test (paper Eq. 2; alignment_criterion.hpp).
-struct AlignmentSpec {
-  double w_lin = 1.0;    ///< per mm
-  double w_ang = 0.25;   ///< per degree
-  double epsilon = 1.0;
-  FreeAxes free;         ///< TCP-frame axes the test ignores (`alignment.free`; default none)
-  /// "paper": w_lin, w_ang as given, < ε; "code": the public code's 1/mm and 1/°, ≤ ε.
-  std::string weights = "paper";
-  /// "grasp_point" (the object's point at the nominal TCP) or "origin" (the mesh's origin).
-  std::string reference = "grasp_point";
-  Vec3 p_OR = Vec3::Zero();  ///< the reference point in the object frame, m (set by the scenario parser)
-  /// The reading that decides a grasp's outcome: the free axes with these weights.
-  AlignmentReading criterion() const;
-  /// The readings every alignment report shows: "strict" (no free axes), "free" (the scenario's
-  /// free axes; only when it has some), "code" (the free axes, 1/mm and 1/°, ≤ ε).
-  std::vector<AlignmentReading> readings() const;
-};
+/// The reading that decides a grasp's outcome: the scenario's free axes with its weights.
+AlignmentReading alignment_criterion(const AlignmentSpec& spec);
+/// The readings every alignment report shows: "strict" (no free axes), "free" (the scenario's
+/// free axes; only when it has some), "code" (the free axes, 1/mm and 1/°, ≤ ε).
+std::vector<AlignmentReading> alignment_readings(const AlignmentSpec& spec);
 
 }  // namespace ff

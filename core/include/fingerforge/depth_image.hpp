@@ -4,26 +4,10 @@
 // decomposition (collision.hpp) and by the imprint method (IFM), which needs exactly the
 // per-column inside intervals of the object seen along the closing direction.
 #pragma once
-#include <vector>
-
 #include "fingerforge/mesh.hpp"
+#include "fingerforge/sdk/depth_image.hpp"
 
 namespace ff {
-
-struct ColumnGrid {
-  double x0 = 0, y0 = 0;  ///< centre of column (0, 0)
-  double dx = 0, dy = 0;  ///< column spacing
-  int nx = 0, ny = 0;
-  double x(int i) const { return x0 + dx * i; }
-  double y(int j) const { return y0 + dy * j; }
-};
-
-struct DepthImage {
-  ColumnGrid grid;
-  /// intervals[j * nx + i]: sorted [z_in, z_out] pairs where column (i, j) is inside the mesh
-  std::vector<std::vector<std::pair<double, double>>> intervals;
-  const std::vector<std::pair<double, double>>& at(int i, int j) const { return intervals[j * grid.nx + i]; }
-};
 
 /// Casts every column of the grid against the mesh (already in the frame whose z is the
 /// viewing direction; outward normals). Inside is where the winding number of the crossings

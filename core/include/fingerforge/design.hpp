@@ -16,7 +16,7 @@
 
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/finger_design.hpp"
-#include "fingerforge/optimizer_api.hpp"
+#include "fingerforge/sdk/optimizer.hpp"
 
 namespace ff {
 

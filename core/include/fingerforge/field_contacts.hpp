@@ -4,8 +4,8 @@
 #include <memory>
 #include <vector>
 
-#include "fingerforge/contact_api.hpp"
-#include "fingerforge/engine_api.hpp"
+#include "fingerforge/sdk/contact.hpp"
+#include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/solid_field.hpp"
 
 namespace ff {

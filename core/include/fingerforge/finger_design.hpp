@@ -7,19 +7,11 @@
 #include <vector>
 
 #include "fingerforge/clearance.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "fingerforge/printability.hpp"
 #include "fingerforge/registry.hpp"
 
 namespace ff {
-
-/// "pfo" → "pfo-openscad", "ifm" → "ifm-imprint"; any other name is taken as a plugin name.
-std::string finger_plugin_name(const std::string& method);
-
-/// Applies scenario overrides (`fingers.<method>.parameters`) to a generator's defaults by
-/// name; an override naming no declared parameter is an InputError listing the known ones.
-std::vector<ParamSpec> apply_overrides(std::vector<ParamSpec> defaults, const std::vector<ParamSpec>& overrides,
-                                       const std::string& where);
 
 /// Start values for every parameter, replaced by `given` where it names one. A name that is
 /// not declared is an InputError; a value outside [min, max] (or a changed fixed parameter)

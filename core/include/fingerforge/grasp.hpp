@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "fingerforge/engine_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/fingers.hpp"
 #include "fingerforge/mesh.hpp"
 #include "fingerforge/scenario.hpp"

@@ -9,23 +9,9 @@
 #include <vector>
 
 #include "fingerforge/pose.hpp"
+#include "fingerforge/sdk/mesh.hpp"
 
 namespace ff {
-
-struct TriMesh {
-  std::vector<Vec3> vertices;                 ///< positions, m
-  std::vector<std::array<int, 3>> triangles;  ///< counter-clockwise seen from outside
-
-  std::size_t triangle_count() const { return triangles.size(); }
-  bool empty() const { return triangles.empty(); }
-};
-
-struct Aabb {
-  Vec3 min = Vec3::Constant(0);
-  Vec3 max = Vec3::Constant(0);
-  Vec3 size() const { return max - min; }
-  Vec3 center() const { return 0.5 * (min + max); }
-};
 
 /// Edge-use statistics of a mesh: what makes it a valid boundary of a solid or not.
 struct MeshTopology {
@@ -50,7 +36,6 @@ struct MassProperties {
 /// Returns the number of triangles dropped.
 std::size_t weld(TriMesh& mesh);
 
-Aabb bounding_box(const TriMesh& mesh);
 double surface_area(const TriMesh& mesh);
 /// Signed volume (positive for outward-facing orientation), m³.
 double signed_volume(const TriMesh& mesh);
@@ -58,9 +43,6 @@ MeshTopology analyze_topology(const TriMesh& mesh);
 /// Mass properties for a solid of the given mass; volume must be non-zero.
 MassProperties mass_properties(const TriMesh& mesh, double mass_kg);
 
-/// Applies a rigid transform or a uniform scale to every vertex.
-void transform(TriMesh& mesh, const Pose& X);
-void scale(TriMesh& mesh, double factor);
 /// Concatenates b into a (no welding).
 void append(TriMesh& a, const TriMesh& b);
 /// Flips the orientation of every triangle.

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "fingerforge/engine_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
 
 namespace ff {
 

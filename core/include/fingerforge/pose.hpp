@@ -1,13 +1,9 @@
-// Rigid poses. Names follow the monogram convention: X_AB is the pose of frame B in frame A,
+// Rigid poses: the conversions core uses (the types are the SDK's, sdk/pose.hpp). Names follow the monogram convention: X_AB is the pose of frame B in frame A,
 // p_AQ the position of point Q in A. Poses are Eigen isometries, in metres.
 #pragma once
-#include <Eigen/Geometry>
+#include "fingerforge/sdk/pose.hpp"
 
 namespace ff {
-
-using Pose = Eigen::Isometry3d;
-using Vec3 = Eigen::Vector3d;
-using Mat3 = Eigen::Matrix3d;
 
 /// Pose from a translation (m) and roll-pitch-yaw angles (rad), R = Rz(yaw)·Ry(pitch)·Rx(roll).
 Pose make_pose(const Vec3& p, const Vec3& rpy_rad);

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "fingerforge/engine_api.hpp"
+#include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/mesh.hpp"
 #include "fingerforge/scenario.hpp"

@@ -2,22 +2,26 @@
 // instances by kind and name. A plugin that fails any check is refused with the reason and the
 // others still load.
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace ff {
 
 enum class PluginKind { Engine = FF_PLUGIN_ENGINE, Fingers = FF_PLUGIN_FINGERS, Optimizer = FF_PLUGIN_OPTIMIZER };
 const char* to_string(PluginKind k);
+/// The version of the kind's interface this fingerforge was built with (FF_SDK_<KIND>_VERSION).
+std::uint32_t interface_version(PluginKind k);
 
 struct PluginInfo {
   PluginKind kind;
   std::string name, version, description;
   std::vector<std::string> capabilities;
+  std::vector<std::string> aliases;  ///< other names the plugin answers to (e.g. "pfo"), declared by it
   std::filesystem::path path;
   const ff_plugin_descriptor* descriptor = nullptr;
   bool has(const std::string& capability) const;
@@ -73,6 +77,7 @@ class Registry {
 
   const std::vector<PluginInfo>& plugins() const { return plugins_; }
   const std::vector<PluginRefusal>& refusals() const { return refusals_; }
+  /// The plugin of that kind whose name or one of whose aliases is `name`.
   const PluginInfo* find(PluginKind kind, const std::string& name) const;
   /// Like find, but an InputError listing the known names of that kind when there is none.
   const PluginInfo& require(PluginKind kind, const std::string& name) const;

@@ -6,6 +6,8 @@
 #include <map>
 #include <string>
 
+#include "fingerforge/sdk/host.hpp"  // scad_number, scad_string
+
 namespace ff {
 
 /// Folder of the render cache: $FINGERFORGE_CACHE, else $XDG_CACHE_HOME/fingerforge, else ~/.cache/fingerforge.
@@ -18,13 +20,9 @@ std::filesystem::path render_scad(const std::filesystem::path& script, const std
                                   double timeout_s = 120.0);
 
 /// The same with each definition given as an OpenSCAD expression (a number, or a string made
-/// with scad_string), e.g. {"finger", scad_string("left")}.
+/// with scad_string, sdk/host.hpp), e.g. {"finger", scad_string("left")}.
 std::filesystem::path render_scad_expr(const std::filesystem::path& script, const std::map<std::string, std::string>& defines,
                                        double timeout_s = 120.0);
-/// An OpenSCAD number literal that reads back as exactly v (17 significant digits).
-std::string scad_number(double v);
-/// An OpenSCAD string literal for `text`, quotes and backslashes escaped.
-std::string scad_string(const std::string& text);
 
 /// "OpenSCAD version 2021.01" or throws when openscad is not installed.
 const std::string& openscad_version();

@@ -10,7 +10,8 @@
 namespace ff {
 
 /// The material common to both solids. Throws InvalidDesign naming `what` when an input is not
-/// a closed solid or the result would not be a 2-manifold solid.
+/// a closed solid or the result would not be a 2-manifold solid. Generators reach it through
+/// FingerHost::intersect_solids (sdk/host.hpp).
 TriMesh intersect_solids(const TriMesh& a, const TriMesh& b, const std::string& what);
 
 }  // namespace ff

@@ -15,14 +15,9 @@
 #include <vector>
 
 #include "fingerforge/mesh.hpp"
+#include "fingerforge/sdk/scenario.hpp"  // FieldSettings
 
 namespace ff {
-
-struct FieldSettings {
-  double voxel_m = 0.0002;           ///< fine field resolution
-  double sample_spacing_m = 0.001;   ///< largest distance between neighbouring surface samples
-  double interior_band_m = 0.002;    ///< depth below the surface that the fine field resolves
-};
 
 struct SurfaceSample {
   Vec3 p_B;   ///< on the surface

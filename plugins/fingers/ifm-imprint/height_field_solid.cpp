@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fingerforge/depth_image.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 
 namespace ff::ifm {
 
@@ -33,7 +32,7 @@ HeightFieldSolid base_height_field(const FingerShape& shape, double cell_m) {
   return h;
 }
 
-DepthImage columns_along_x(const TriMesh& mesh_F, const HeightFieldSolid& h, int margin) {
+DepthImage columns_along_x(const FingerHost& host, const TriMesh& mesh_F, const HeightFieldSolid& h, int margin) {
   // the depth image's viewing axis is its z: view the mesh as (y, z, x)
   TriMesh m = mesh_F;
   for (Vec3& p : m.vertices) p = Vec3(p.y(), p.z(), p.x());
@@ -44,10 +43,10 @@ DepthImage columns_along_x(const TriMesh& mesh_F, const HeightFieldSolid& h, int
   g.ny = h.nz + 2 * margin;
   g.x0 = h.y0 - margin * h.dy;
   g.y0 = h.z0 - margin * h.dz;
-  return layered_depth_image(m, g);
+  return host.layered_depth_image(m, g);
 }
 
-HeightFieldSolid height_field_of_mesh(const TriMesh& finger_F, double cell_m) {
+HeightFieldSolid height_field_of_mesh(const FingerHost& host, const TriMesh& finger_F, double cell_m) {
   const Aabb b = bounding_box(finger_F);
   HeightFieldSolid h;
   // Nodes `cell_m` apart, the first and last beyond the outline (empty). The grid is offset from
@@ -60,7 +59,7 @@ HeightFieldSolid height_field_of_mesh(const TriMesh& finger_F, double cell_m) {
   h.nz = static_cast<int>(std::floor((b.size().z() + offset) / cell_m)) + 2;
   h.y0 = b.min.y() - offset;
   h.z0 = b.min.z() - offset;
-  const DepthImage image = columns_along_x(finger_F, h, 0);
+  const DepthImage image = columns_along_x(host, finger_F, h, 0);
   const std::size_t n_nodes = static_cast<std::size_t>(h.ny) * h.nz;
   h.front.assign(n_nodes, 0.0);
   h.back.assign(n_nodes, 0.0);

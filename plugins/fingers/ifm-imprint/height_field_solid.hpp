@@ -11,9 +11,10 @@
 #pragma once
 #include <vector>
 
-#include "fingerforge/depth_image.hpp"
-#include "fingerforge/mesh.hpp"
-#include "fingerforge/scenario.hpp"
+#include "fingerforge/sdk/depth_image.hpp"
+#include "fingerforge/sdk/host.hpp"
+#include "fingerforge/sdk/mesh.hpp"
+#include "fingerforge/sdk/scenario.hpp"
 
 namespace ff::ifm {
 
@@ -41,13 +42,13 @@ HeightFieldSolid base_height_field(const FingerShape& shape, double cell_m);
 
 /// A mesh in the finger frame seen along x_F, one column per node of `h` and `margin` more
 /// nodes on every side: image x = y_F, image y = z_F, depth = x_F.
-DepthImage columns_along_x(const TriMesh& mesh_F, const HeightFieldSolid& h, int margin);
+DepthImage columns_along_x(const FingerHost& host, const TriMesh& mesh_F, const HeightFieldSolid& h, int margin);
 
 /// A closed finger mesh (finger frame) sampled along x_F at `cell_m` spacing over its (y, z)
 /// outline, with a node beyond it on every side: per node the extent [back, front] of the
 /// material on that line (a line that crosses the solid more than once spans all of it), or
 /// empty where the line misses it. Throws InvalidDesign when no line meets the mesh.
-HeightFieldSolid height_field_of_mesh(const TriMesh& finger_F, double cell_m);
+HeightFieldSolid height_field_of_mesh(const FingerHost& host, const TriMesh& finger_F, double cell_m);
 
 /// The closed triangle mesh of the solid (no empty nodes), in the finger frame (m). Rim nodes where front and
 /// back coincide share one vertex, so a round finger's sides close without slivers.

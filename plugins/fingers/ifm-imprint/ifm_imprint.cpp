@@ -2,8 +2,7 @@
 // object at the imprint pose (the nominal grasp), along its closing axis, then post-processed
 // (clearance, funnel, smoothing) by the few numbers the optimizer varies. See imprint.hpp for
 // the method and docs/plugins.md for the parameters.
-#include "fingerforge/fingers_api.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "imprint.hpp"
 
 namespace {
@@ -15,7 +14,7 @@ class IfmImprint final : public ff::FingerGenerator {
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::Scenario& s = *req.scenario;
     const double cell = s.fingers.ifm.cell_m;
-    const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(s, *req.object, ff::ifm::base_height_field(s.fingers.left, cell),
+    const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(*req.host, s, *req.object, ff::ifm::base_height_field(s.fingers.left, cell),
                                                              ff::ifm::base_height_field(s.fingers.right, cell), req.values);
     ff::FingerPair pair;
     pair.closed_travel_m = imp.closed_travel_m;
@@ -27,9 +26,10 @@ class IfmImprint final : public ff::FingerGenerator {
 };
 
 const char* const kCaps[] = {"imprint", "any-closed-mesh", "internal-grasps", nullptr};
+const char* const kAliases[] = {"ifm", nullptr};  // the scenario's `method: ifm`
 
 }  // namespace
 
-FINGERFORGE_PLUGIN(FF_PLUGIN_FINGERS, "ifm-imprint", "0.1.0",
+FINGERFORGE_PLUGIN_WITH_ALIASES(FF_PLUGIN_FINGERS, "ifm-imprint", "0.1.0",
                    "IFM: the object imprinted into each base finger along its closing axis, with clearance and funnel",
-                   IfmImprint, kCaps)
+                   IfmImprint, kCaps, kAliases)

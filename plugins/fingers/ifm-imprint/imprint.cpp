@@ -6,7 +6,6 @@
 #include <numbers>
 #include <sstream>
 
-#include "fingerforge/finger_design.hpp"
 
 namespace ff::ifm {
 namespace {
@@ -54,9 +53,9 @@ Grid erode(const Grid& in, double dy, double dz, double radius, Profile profile)
 
 }  // namespace
 
-ObjectColumns object_columns(const TriMesh& object_F, const HeightFieldSolid& base, int margin) {
+ObjectColumns object_columns(const FingerHost& host, const TriMesh& object_F, const HeightFieldSolid& base, int margin) {
   ObjectColumns c;
-  c.image = columns_along_x(object_F, base, margin);
+  c.image = columns_along_x(host, object_F, base, margin);
   c.margin = margin;
   return c;
 }
@@ -172,7 +171,7 @@ std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
   return apply_overrides(d, s.fingers.ifm.params, s.file.string() + ": fingers.ifm.parameters");
 }
 
-ImprintedPair imprint_pair(const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
+ImprintedPair imprint_pair(const FingerHost& host, const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
                            const HeightFieldSolid& base_right, const ParamValues& v) {
   ImprintParams p;
   p.depth_m = v.at("depth") * 1e-3;
@@ -193,7 +192,7 @@ ImprintedPair imprint_pair(const Scenario& s, const TriMesh& object, const Heigh
     const int margin = static_cast<int>(std::ceil((p.clearance_m + p.funnel_width_m) / std::min(f.base->dy, f.base->dz))) + 1;
     TriMesh obj = object;
     transform(obj, X_TF_open(s, f.side).inverse() * X_TO);
-    f.cols = object_columns(obj, *f.base, margin);
+    f.cols = object_columns(host, obj, *f.base, margin);
     f.contact = first_contact(f.cols, *f.base);
     if (!std::isfinite(f.contact))
       throw InvalidDesign(std::string("at the imprint pose (the nominal grasp) the ") + to_string(f.side) +

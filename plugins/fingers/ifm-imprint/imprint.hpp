@@ -13,8 +13,7 @@
 #pragma once
 #include <string>
 
-#include "fingerforge/depth_image.hpp"
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "height_field_solid.hpp"
 
 namespace ff::ifm {
@@ -38,7 +37,7 @@ struct ObjectColumns {
   const std::vector<std::pair<double, double>>& at(int j, int k) const { return image.at(j + margin, k + margin); }
 };
 
-ObjectColumns object_columns(const TriMesh& object_in_open_finger_frame, const HeightFieldSolid& base, int margin);
+ObjectColumns object_columns(const FingerHost& host, const TriMesh& object_in_open_finger_frame, const HeightFieldSolid& base, int margin);
 
 /// Travel from open to first contact of the base shape's front with the object (m); +inf when
 /// no column of the footprint meets the object in front of the finger.
@@ -63,7 +62,7 @@ struct ImprintedPair {
 };
 /// `values` holds imprint_parameters' values. Throws InvalidDesign when a finger closes on
 /// nothing, the pose needs more stroke than the gripper has, or a wall would be too thin.
-ImprintedPair imprint_pair(const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
+ImprintedPair imprint_pair(const FingerHost& host, const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,
                            const HeightFieldSolid& base_right, const ParamValues& values);
 
 }  // namespace ff::ifm

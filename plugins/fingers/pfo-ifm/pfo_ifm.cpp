@@ -16,9 +16,7 @@
 
 #include "../ifm-imprint/imprint.hpp"
 #include "../pfo-openscad/pfo_render.hpp"
-#include "fingerforge/fingers_api.hpp"
-#include "fingerforge/plugin_api.hpp"
-#include "fingerforge/solid_boolean.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 
 namespace {
 
@@ -92,19 +90,19 @@ class PfoIfm final : public ff::FingerGenerator {
     ff::ParamValues body_values, imprint_values;
     for (const auto& [name, v] : req.values) (pfo_names.count(name) ? body_values : imprint_values)[name] = v;
 
-    const ff::TriMesh body_left = ff::pfo::render_finger(pfo, body_values, ff::Side::Left);
-    const ff::TriMesh body_right = ff::pfo::render_finger(pfo, body_values, ff::Side::Right);
+    const ff::TriMesh body_left = ff::pfo::render_finger(*req.host, pfo, body_values, ff::Side::Left);
+    const ff::TriMesh body_right = ff::pfo::render_finger(*req.host, pfo, body_values, ff::Side::Right);
     const double cell = s.fingers.ifm.cell_m;
-    const HeightFieldSolid field_left = ff::ifm::height_field_of_mesh(body_left, cell);
-    const HeightFieldSolid field_right = ff::ifm::height_field_of_mesh(body_right, cell);
-    const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(s, *req.object, field_left, field_right, imprint_values);
+    const HeightFieldSolid field_left = ff::ifm::height_field_of_mesh(*req.host, body_left, cell);
+    const HeightFieldSolid field_right = ff::ifm::height_field_of_mesh(*req.host, body_right, cell);
+    const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(*req.host, s, *req.object, field_left, field_right, imprint_values);
 
     ff::FingerPair pair;
     pair.closed_travel_m = imp.closed_travel_m;
     pair.closed_shift_x_T_m = imp.closed_shift_x_T_m;
-    pair.left = ff::intersect_solids(body_left, ff::ifm::mesh_height_field_solid(kept_region(field_left, imp.left)),
+    pair.left = req.host->intersect_solids(body_left, ff::ifm::mesh_height_field_solid(kept_region(field_left, imp.left)),
                                      "pfo-ifm: the imprint cut into the left PFO finger");
-    pair.right = ff::intersect_solids(body_right, ff::ifm::mesh_height_field_solid(kept_region(field_right, imp.right)),
+    pair.right = req.host->intersect_solids(body_right, ff::ifm::mesh_height_field_solid(kept_region(field_right, imp.right)),
                                       "pfo-ifm: the imprint cut into the right PFO finger");
     return pair;
   }

@@ -5,8 +5,7 @@
 // `-D finger="right"`, plus `-D name=value` for every parameter declared under
 // fingers.pfo.parameters in the scenario (name_mm / name_deg keys; see docs/plugins.md).
 // Renders are cached by a hash of script text, definitions and OpenSCAD version.
-#include "fingerforge/fingers_api.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 #include "pfo_render.hpp"
 
 namespace {
@@ -20,15 +19,17 @@ class PfoOpenscad final : public ff::FingerGenerator {
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::PfoSpec& pfo = *req.scenario->fingers.pfo;
     ff::FingerPair pair;
-    pair.left = ff::pfo::render_finger(pfo, req.values, ff::Side::Left);
-    pair.right = ff::pfo::render_finger(pfo, req.values, ff::Side::Right);
+    pair.left = ff::pfo::render_finger(*req.host, pfo, req.values, ff::Side::Left);
+    pair.right = ff::pfo::render_finger(*req.host, pfo, req.values, ff::Side::Right);
     return pair;
   }
 };
 
 const char* const kCaps[] = {"openscad", "script-parameters", nullptr};
+const char* const kAliases[] = {"pfo", nullptr};  // the scenario's `method: pfo`
 
 }  // namespace
 
-FINGERFORGE_PLUGIN(FF_PLUGIN_FINGERS, "pfo-openscad", "0.1.0",
-                   "PFO: the scenario's parametrized OpenSCAD finger script, rendered headless", PfoOpenscad, kCaps)
+FINGERFORGE_PLUGIN_WITH_ALIASES(FF_PLUGIN_FINGERS, "pfo-openscad", "0.1.0",
+                   "PFO: the scenario's parametrized OpenSCAD finger script, rendered headless", PfoOpenscad, kCaps,
+                                kAliases)

@@ -1,7 +1,5 @@
 #include "pfo_render.hpp"
 
-#include "fingerforge/mesh_io.hpp"
-#include "fingerforge/scad.hpp"
 
 namespace ff::pfo {
 
@@ -12,13 +10,13 @@ const PfoSpec& section(const Scenario& s, const std::string& method) {
   return *s.fingers.pfo;
 }
 
-TriMesh render_finger(const PfoSpec& pfo, const ParamValues& values, Side side) {
+TriMesh render_finger(const FingerHost& host, const PfoSpec& pfo, const ParamValues& values, Side side) {
   std::map<std::string, std::string> defines;
   for (const auto& [k, v] : values) defines[k] = scad_number(v);
   defines["finger"] = scad_string(to_string(side));
   TriMesh mesh;
   try {
-    mesh = read_mesh(render_scad_expr(pfo.script, defines, pfo.timeout_s)).mesh;
+    mesh = host.render_scad(pfo.script, defines, pfo.timeout_s);
   } catch (const InputError& e) {
     throw InvalidDesign(pfo.script.string() + " (" + to_string(side) + " finger) gave no valid mesh: " + e.what());
   } catch (const RuntimeError& e) {

@@ -3,7 +3,7 @@
 // fingers.pfo.parameters, in its own unit), and the check that the scenario has that section.
 // Shared by pfo-openscad and pfo-ifm, whose body it is.
 #pragma once
-#include "fingerforge/fingers_api.hpp"
+#include "fingerforge/sdk/fingers.hpp"
 
 namespace ff::pfo {
 
@@ -13,6 +13,6 @@ const PfoSpec& section(const Scenario& s, const std::string& method);
 
 /// The finger's closed mesh in its finger frame (m). A script that fails, hangs past the
 /// section's timeout, or draws nothing is an InvalidDesign naming the script and the side.
-TriMesh render_finger(const PfoSpec& pfo, const ParamValues& values, Side side);
+TriMesh render_finger(const FingerHost& host, const PfoSpec& pfo, const ParamValues& values, Side side);
 
 }  // namespace ff::pfo

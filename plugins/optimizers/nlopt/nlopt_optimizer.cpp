@@ -8,8 +8,8 @@
 #include <map>
 #include <stdexcept>
 
-#include "fingerforge/optimizer_api.hpp"
-#include "fingerforge/plugin_api.hpp"
+#include "fingerforge/sdk/optimizer.hpp"
+#include "fingerforge/sdk/plugin.hpp"
 
 namespace {
 

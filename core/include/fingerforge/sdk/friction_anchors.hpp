@@ -16,7 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "fingerforge/contact_api.hpp"
+#include "fingerforge/sdk/contact.hpp"
 
 namespace ff {
 

@@ -1,11 +1,19 @@
 // The optimizer plugin interface (C++17). An optimizer maximizes a function over the unit
 // box [0, 1]^n: core normalizes every free finger parameter into it, so optimizers never see
 // units or bounds. The objective is the quality Q of the design at x (0 for a refused one).
+//
+// Part of the plugin SDK. FF_SDK_OPTIMIZER_VERSION is the version of this interface; the loader
+// refuses an optimizer plugin built against another one, and tests/unit/sdk_digest_test.cpp
+// fails when this header changes without it.
 #pragma once
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "fingerforge/sdk/plugin.hpp"
+
+#define FF_SDK_OPTIMIZER_VERSION 1u
 
 namespace ff {
 
@@ -35,6 +43,11 @@ class Optimizer {
   /// Maximizes; throws std::invalid_argument for an unknown algorithm (listing the known ones).
   /// Exceptions thrown by the objective propagate.
   virtual OptimizerResult maximize(const OptimizerProblem& problem) const = 0;
+};
+
+template <>
+struct InterfaceVersion<FF_PLUGIN_OPTIMIZER> {
+  static constexpr std::uint32_t value = FF_SDK_OPTIMIZER_VERSION;
 };
 
 }  // namespace ff

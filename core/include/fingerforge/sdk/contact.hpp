@@ -10,7 +10,7 @@
 #include <memory>
 #include <vector>
 
-#include "fingerforge/pose.hpp"
+#include "fingerforge/sdk/pose.hpp"
 
 namespace ff {
 

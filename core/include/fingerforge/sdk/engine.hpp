@@ -6,19 +6,35 @@
 // whether a grasp succeeded: core's GraspProtocol does that.
 //
 // Units SI. Frames: W world (z up), B a body's frame. Gravity along −z_W.
+//
+// Part of the plugin SDK. FF_SDK_ENGINE_VERSION is the version of this interface and of the
+// types it carries (contact.hpp, pose.hpp); the loader refuses an engine plugin built against
+// another one, and tests/unit/sdk_digest_test.cpp fails when these headers change without it.
 #pragma once
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "fingerforge/contact_api.hpp"
-#include "fingerforge/pose.hpp"
+#include "fingerforge/sdk/contact.hpp"
+#include "fingerforge/sdk/plugin.hpp"
+#include "fingerforge/sdk/pose.hpp"
+
+#define FF_SDK_ENGINE_VERSION 1u
 
 namespace ff {
 
 enum class BodyRole { Fixture, Object, GripperBase, FingerLeft, FingerRight };
-const char* to_string(BodyRole r);
+inline const char* to_string(BodyRole r) {
+  switch (r) {
+    case BodyRole::Fixture: return "fixture";
+    case BodyRole::Object: return "object";
+    case BodyRole::GripperBase: return "gripper-base";
+    case BodyRole::FingerLeft: return "finger-left";
+    case BodyRole::FingerRight: return "finger-right";
+  }
+  return "?";
+}
 
 struct BodyDesc {
   std::string name;
@@ -36,7 +52,13 @@ struct ContactMaterial {
   double mu_object_fixture = 0.4;
   double mu_other = 0.4;
   double restitution = 0.0;
-  double mu(BodyRole a, BodyRole b) const;
+  double mu(BodyRole a, BodyRole b) const {
+    auto is_finger = [](BodyRole r) { return r == BodyRole::FingerLeft || r == BodyRole::FingerRight; };
+    if ((is_finger(a) && b == BodyRole::Object) || (is_finger(b) && a == BodyRole::Object)) return mu_finger_object;
+    if ((a == BodyRole::Object && b == BodyRole::Fixture) || (b == BodyRole::Object && a == BodyRole::Fixture))
+      return mu_object_fixture;
+    return mu_other;
+  }
 };
 
 struct WorldDesc {
@@ -107,6 +129,19 @@ class Engine {
   virtual std::string contact_handling() const = 0;
   /// Builds a world; throws std::invalid_argument for an unknown or malformed setting.
   virtual std::unique_ptr<World> build(const WorldDesc& desc) const = 0;
+  /// For an engine whose friction never sticks (no `stiction` capability): the transition
+  /// velocity v_t of its regularized friction with these settings (the engine's defaults where
+  /// a key is missing), at which a block below the slip angle creeps at v_t·tanθ/μ; core's
+  /// analytic checks test that creep. 0 for Coulomb friction that sticks.
+  virtual double friction_transition_velocity_m_s(const std::map<std::string, std::string>& settings) const {
+    (void)settings;
+    return 0;
+  }
+};
+
+template <>
+struct InterfaceVersion<FF_PLUGIN_ENGINE> {
+  static constexpr std::uint32_t value = FF_SDK_ENGINE_VERSION;
 };
 
 }  // namespace ff
