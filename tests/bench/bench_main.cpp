@@ -7,6 +7,7 @@
 //   fingerforge-bench ifm      IFM generation time against object mesh size (1k … 100k triangles)
 //   fingerforge-bench perturbed per engine, perturbed bracket and heatshield grasps with IFM fingers
 //   fingerforge-bench overhead  the whole protocol against the engine stepping the same world alone
+//   fingerforge-bench build     building a grasp's engine world against the grasp itself
 //   fingerforge-bench parallel  a 200-grasp batch on 2 threads against 1
 //   fingerforge-bench meshsize  time per grasp against the object's triangle count
 //   fingerforge-bench bare      the speed target's ratio: a perturbed bracket IFM grasp on ODE
@@ -233,6 +234,37 @@ double replay_ms(const Engine& engine, const std::deque<Recording>& recordings) 
   return ms_since(t0);
 }
 
+// What building an engine world costs against the grasp it is built for (issue 18 item 3: is a
+// compiled model with a world reset worth it?). Per engine, the bracket and cube grasps' worlds
+// (the descriptions the protocol built, recorded) built again 20 times each, against the grasp.
+int bench_build(int repeats) {
+  std::printf("%-10s %-6s %12s %12s %10s\n", "scenario", "engine", "grasp_ms", "build_ms", "build/grasp");
+  for (const char* name : {"cube", "bracket"}) {
+    const Scenario s = load_scenario(scenario_file(name));
+    const TriMesh object = load_solid(s.object.mesh, "object");
+    for (const std::string& e : bench_engines()) {
+      const auto engine = Registry::global().create<Engine>(e);
+      const RecordingEngine recorder(*engine);
+      const GraspSimulator sim = make_sim(recorder, s, object, false);
+      sim.nominal_record();
+      std::vector<double> grasp, build;
+      for (int i = 0; i < repeats; ++i) {
+        recorder.recordings.clear();
+        const auto t0 = Clock::now();
+        sim.run(s.X_OT_nominal);
+        grasp.push_back(ms_since(t0));
+        const auto t1 = Clock::now();
+        for (int k = 0; k < 20; ++k)
+          for (const Recording& r : recorder.recordings) engine->build(r.desc);
+        build.push_back(ms_since(t1) / 20);
+      }
+      std::printf("%-10s %-6s %12.2f %12.3f %10.4f\n", name, e.c_str(), median(grasp), median(build),
+                  median(build) / median(grasp));
+    }
+  }
+  return 0;
+}
+
 int bench_overhead(int repeats) {
   std::printf("%-10s %-6s %12s %12s %8s %10s\n", "scenario", "engine", "protocol_ms", "replay_ms", "ratio", "steps");
   for (const char* name : {"cube", "bracket"}) {
@@ -391,6 +423,8 @@ int main(int argc, char** argv) {
     if (what == "perturbed" || what == "all") bench_perturbed(20);
     if (what == "all") std::printf("\n");
     if (what == "overhead" || what == "all") bench_overhead(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "build" || what == "all") bench_build(repeats);
     if (what == "all") std::printf("\n");
     if (what == "parallel" || what == "all") bench_parallel(200);
     if (what == "all") std::printf("\n");
