@@ -20,6 +20,7 @@
 #include <stdexcept>
 
 #include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/engine_settings.hpp"
 #include "fingerforge/sdk/finger_coupling.hpp"
 #include "fingerforge/sdk/friction_anchors.hpp"
 #include "fingerforge/sdk/number_text.hpp"
@@ -29,6 +30,8 @@ namespace {
 
 using namespace ff;
 
+// The settings (docs/engines.md): the fields here, their keys, defaults and ranges in
+// settings_table() below.
 struct Settings {
   // 500 iterations at ERP 0.1: with 100 at 0.2, 46 of the bracket's 130 alignment grasps (PFO,
   // every 10th) ended with fingers that never came to rest (the part wedged between fingers and
@@ -36,38 +39,38 @@ struct Settings {
   // Bullet agreed on 46 % of outcomes; 300 at 0.1: 6 and 78.5 %; 500 at 0.1: 3 and 83.8 %, at
   // 1.3× the time of 300 (ERP 0.05 or speculative contacts did not do better; split impulse for
   // every penetration and speculative points both made the incline's block slide too slowly)
-  int solver_iterations = 500;
-  double erp = 0.1;
+  int solver_iterations;
+  double erp;
   // share of last step's impulses the solver starts from: Bullet's default 0.85 left the peg
   // in a 90° V-groove chattering between its flanks (the fingers never came to rest), 0 (no
   // warm start) a pinched U-channel wall jittering off and on its finger; 0.5 holds both
-  double warmstarting_factor = 0.5;
-  double coupling_gain = 50.0;
-  double coupling_stiffness = 1e3;
-  double coupling_damping = 20;
-  bool split_impulse = true;
+  double warmstarting_factor;
+  double coupling_gain;
+  double coupling_stiffness;
+  double coupling_damping;
+  bool split_impulse;
   // Penetration shallower than this is not corrected (Bullet's linear slop). Off: the ERP push-out
   // of a wedged part's shallow resting contacts, every step along both flanks' normals, walked a
   // peg jammed in a 30° V-groove at μ = 0.8 (tan 30° < μ: it must stay put) 1.35 of its 3 mm to
   // the groove's bottom; a slop of 0.01–0.03 mm held it but made a block on an incline slide at
   // 0.25 instead of 0.55 m/s² (Coulomb). Tracked contacts and the friction anchors hold it now.
-  double linear_slop_m = 0.0;
+  double linear_slop_m;
   // ContactQuery::find_tracked's tolerance (0: contacts found afresh every step). Tracked, a
   // stuck point keeps its sample and so its anchor; found afresh every step the manifold picks
   // other samples, whose anchors (kept 20 steps out of contact) are stale, and a thin wall
   // pinched by fingers tilted 8° slipped 3.4 mm (1 mm allowed)
-  double contact_tracking_m = 1e-6;
+  double contact_tracking_m;
   // Share of a stuck contact's drift from its friction anchor (friction_anchors.hpp) that its
   // friction rows are asked to undo in one step (0: friction opposes velocity only)
-  double anchor_erp = 0.1;
+  double anchor_erp;
   // Contact compliance per point (Bullet's BT_CONTACT_FLAG_CONTACT_STIFFNESS_DAMPING: the
   // point's ERP and CFM from a spring and a damper; 0: rigid points at the solver's ERP). The
   // default is ODE's contact softness (CFM 1e-6) at Bullet's ERP 0.1: dt·k/(dt·k + c) = 0.1 and
   // 1/(dt·k + c) = 1e-6 at 1 ms. Rigid, a perturbed heatshield part in its imprint fingers bore
   // on 1–3 points per finger and rolled out of them (14 of the 100 evaluation grasps dropped, 9
   // with it); ODE's own 2e8 / 8e5 (ERP 0.2) left the bracket's fingers unrested in 14 sweep grasps.
-  double contact_stiffness_n_m = 1e8;
-  double contact_damping_n_s_m = 9e5;
+  double contact_stiffness_n_m;
+  double contact_damping_n_s_m;
   // The twist a pair's points cannot resist, restored as torsional friction (a share; 0: none).
   // A uniformly pressed patch of area A resists a twist about its normal with up to μ·N times
   // its mean lever, (2/3)·√(A/π) for a disc; the pair's points resist μ·N times theirs, the mean
@@ -75,34 +78,27 @@ struct Settings {
   // points sit near its rim; nearly all of it when the points are bunched) becomes each point's
   // spinning friction. Point contacts alone let a heatshield part pinched off its imprint at one
   // point per finger swing about the line through them during the lift.
-  double torsional_friction = 1;
+  double torsional_friction;
 
-  static std::map<std::string, std::string> defaults() {
-    return {{"solver_iterations", "500"}, {"erp", "0.1"}, {"warmstarting_factor", "0.5"}, {"coupling_gain", "50"},
-            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"split_impulse", "1"},
-            {"linear_slop_mm", "0"}, {"contact_tracking_mm", "0.001"}, {"anchor_erp", "0.1"},
-            {"contact_stiffness_n_m", "1e8"}, {"contact_damping_n_s_m", "9e5"}, {"torsional_friction", "1"}};
-  }
-  explicit Settings(const std::map<std::string, std::string>& s) {
-    for (const auto& [k, v] : s) {
-      auto num = [&](double lo, double hi) { return setting_number(k, v, lo, hi); };
-      if (k == "solver_iterations") solver_iterations = static_cast<int>(num(1, 10000));
-      else if (k == "erp") erp = num(0, 1);
-      else if (k == "warmstarting_factor") warmstarting_factor = num(0, 1);
-      else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
-      else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
-      else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
-      else if (k == "split_impulse") split_impulse = num(0, 1) != 0;
-      else if (k == "linear_slop_mm") linear_slop_m = num(0, 1) * 1e-3;
-      else if (k == "contact_tracking_mm") contact_tracking_m = num(0, 1) * 1e-3;
-      else if (k == "anchor_erp") anchor_erp = num(0, 1);
-      else if (k == "contact_stiffness_n_m") contact_stiffness_n_m = num(0, 1e12);
-      else if (k == "contact_damping_n_s_m") contact_damping_n_s_m = num(0, 1e12);
-      else if (k == "torsional_friction") torsional_friction = num(0, 10);
-      else throw unknown_setting("bullet", k, defaults());
-    }
-  }
 };
+
+const std::vector<SettingSpec<Settings>>& settings_table() {
+  static const std::vector<SettingSpec<Settings>> table = [] {
+    std::vector<SettingSpec<Settings>> t{
+        {"solver_iterations", "500", 1, 10000, 1, &Settings::solver_iterations},
+        {"erp", "0.1", 0, 1, 1, &Settings::erp},
+        {"warmstarting_factor", "0.5", 0, 1, 1, &Settings::warmstarting_factor},
+        {"split_impulse", "1", 0, 1, 1, &Settings::split_impulse},
+        {"linear_slop_mm", "0", 0, 1, 1e-3, &Settings::linear_slop_m},
+        {"anchor_erp", "0.1", 0, 1, 1, &Settings::anchor_erp},
+        {"contact_stiffness_n_m", "1e8", 0, 1e12, 1, &Settings::contact_stiffness_n_m},
+        {"contact_damping_n_s_m", "9e5", 0, 1e12, 1, &Settings::contact_damping_n_s_m},
+        {"torsional_friction", "1", 0, 10, 1, &Settings::torsional_friction}};
+    add_shared_settings(t);
+    return t;
+  }();
+  return table;
+}
 
 btVector3 bt(const Vec3& v) { return btVector3(v.x(), v.y(), v.z()); }
 Vec3 ff3(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
@@ -123,7 +119,7 @@ Pose ffpose(const btTransform& T) {
 class BulletWorld final : public World {
  public:
   explicit BulletWorld(const WorldDesc& d)
-      : desc_(d), set_(d.settings), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
+      : desc_(d), set_(parse_settings(settings_table(), d.settings, "bullet")), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
     world_.setGravity(bt(d.gravity_W));
     btContactSolverInfo& info = world_.getSolverInfo();
     info.m_numIterations = set_.solver_iterations;
@@ -516,7 +512,7 @@ class BulletWorld final : public World {
 
 class BulletEngine final : public Engine {
  public:
-  std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
+  std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as injected Bullet manifolds (sequential impulses)"; }
   std::unique_ptr<World> build(const WorldDesc& d) const override { return std::make_unique<BulletWorld>(d); }
 };

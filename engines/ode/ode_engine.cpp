@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/engine_settings.hpp"
 #include "fingerforge/sdk/finger_coupling.hpp"
 #include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/sdk/plugin.hpp"
@@ -23,39 +24,29 @@ namespace {
 
 using namespace ff;
 
+// The settings (docs/engines.md), declared once in settings_table() below.
 struct Settings {
-  double erp = 0.2;
-  double cfm = 1e-10;
-  double contact_erp = 0.2;
-  double contact_cfm = 1e-6;
-  double coupling_gain = 50.0;  // 1/s: finger-centring feedback on the motor targets
-  double coupling_stiffness = 1e3;  // N/m: the rack, as a spring between the two joint positions
-  double coupling_damping = 20;     // N·s/m
-  double surface_layer_m = 0.00005;
-  double contact_tracking_m = 1e-6;  // ContactQuery::find_tracked's tolerance (0: found every step)
-
-  static std::map<std::string, std::string> defaults() {
-    return {{"erp", "0.2"},         {"cfm", "1e-10"},           {"contact_erp", "0.2"},
-            {"contact_cfm", "1e-6"}, {"coupling_gain", "50"},
-            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"},
-            {"surface_layer_mm", "0.05"}, {"contact_tracking_mm", "0.001"}};
-  }
-  explicit Settings(const std::map<std::string, std::string>& s) {
-    for (const auto& [k, v] : s) {
-      auto num = [&](double lo, double hi) { return setting_number(k, v, lo, hi); };
-      if (k == "erp") erp = num(0, 1);
-      else if (k == "cfm") cfm = num(0, 1);
-      else if (k == "contact_erp") contact_erp = num(0, 1);
-      else if (k == "contact_cfm") contact_cfm = num(0, 1);
-      else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
-      else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
-      else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
-      else if (k == "surface_layer_mm") surface_layer_m = num(0, 10) * 1e-3;
-      else if (k == "contact_tracking_mm") contact_tracking_m = num(0, 1) * 1e-3;
-      else throw unknown_setting("ode", k, defaults());
-    }
-  }
+  double erp, cfm;                  // the joints' error reduction and constraint force mixing
+  double contact_erp, contact_cfm;  // the contact joints'
+  double coupling_gain;             // 1/s: finger-centring feedback on the motor targets
+  double coupling_stiffness;        // N/m: the rack, as a spring between the two joint positions
+  double coupling_damping;          // N·s/m
+  double surface_layer_m;
+  double contact_tracking_m;  // ContactQuery::find_tracked's tolerance (0: found every step)
 };
+
+const std::vector<SettingSpec<Settings>>& settings_table() {
+  static const std::vector<SettingSpec<Settings>> table = [] {
+    std::vector<SettingSpec<Settings>> t{{"erp", "0.2", 0, 1, 1, &Settings::erp},
+                                         {"cfm", "1e-10", 0, 1, 1, &Settings::cfm},
+                                         {"contact_erp", "0.2", 0, 1, 1, &Settings::contact_erp},
+                                         {"contact_cfm", "1e-6", 0, 1, 1, &Settings::contact_cfm},
+                                         {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m}};
+    add_shared_settings(t);
+    return t;
+  }();
+  return table;
+}
 
 // ODE's default handlers abort the process on an error and print solver messages ("LCP
 // internal error") to stderr. An error becomes an exception, which core records as a
@@ -99,7 +90,7 @@ Mat3 from_ode(const dReal* R) {
 
 class OdeWorld final : public World {
  public:
-  OdeWorld(const WorldDesc& d) : desc_(d), set_(d.settings) {
+  OdeWorld(const WorldDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "ode")) {
     ensure_ode_thread();
     world_ = dWorldCreate();
     // Each world gets its own (single-threaded) stepping implementation: ODE's default one is
@@ -454,11 +445,10 @@ class OdeWorld final : public World {
 
 class OdeEngine final : public Engine {
  public:
-  std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
+  std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as ODE contact joints (dWorldStep)"; }
   std::unique_ptr<World> build(const WorldDesc& d) const override {
-    Settings check(d.settings);  // throws std::invalid_argument naming a bad setting
-    (void)check;
+    parse_settings(settings_table(), d.settings, "ode");  // throws std::invalid_argument naming a bad setting
     return std::make_unique<OdeWorld>(d);
   }
 };

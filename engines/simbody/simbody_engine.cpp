@@ -39,6 +39,7 @@
 #include "fingerforge/sdk/contact_reduction.hpp"
 #include "fingerforge/sdk/friction_anchors.hpp"
 #include "fingerforge/sdk/engine.hpp"
+#include "fingerforge/sdk/engine_settings.hpp"
 #include "fingerforge/sdk/finger_coupling.hpp"
 #include "fingerforge/sdk/number_text.hpp"
 #include "fingerforge/sdk/plugin.hpp"
@@ -48,55 +49,45 @@ namespace {
 using ff::BodyRole;
 using ff::Pose;
 
+// The settings (docs/engines.md): the fields here, their keys, defaults and ranges in
+// settings_table() below.
 struct Settings {
-  double elastic_modulus = 10e6;  // Pa
-  double layer_thickness = 1e-3;  // m
-  double impact_speed = 0.1;      // m/s: the speed at which the restitution is met
-  double transition_velocity = 0.01;  // m/s (Simbody's default)
-  double accuracy = 1e-2;
-  std::string integrator = "semi-explicit-euler2";
-  double motor_band = 0.05;  // m/s: speed error at which the finger motor saturates
-  double coupling_gain = 50.0;
-  double coupling_stiffness = 1e3;
-  double coupling_damping = 20;
-  double stop_stiffness = 1e5;  // N/m: the joint-travel stops
-  double contact_tracking = 1e-6;  // m: see ContactQuery::find_tracked
-  double stick_stiffness_ratio = 1.0;  // tangential stick spring / normal stiffness (0: viscous friction only)
-  double layer_time_constant = 1e-4;   // s: the layer's damping c = k·τ, normal and stick spring
-
-  static std::map<std::string, std::string> defaults() {
-    return {{"elastic_modulus_mpa", "10"},     {"layer_thickness_mm", "1"},      {"impact_speed_m_s", "0.1"},
-            {"transition_velocity_mm_s", "10"}, {"accuracy", "1e-2"}, {"integrator", "semi-explicit-euler2"},
-            {"motor_band_mm_s", "50"},        {"coupling_gain", "50"},
-            {"coupling_stiffness_n_m", "1e3"}, {"coupling_damping_n_s_m", "20"}, {"stop_stiffness_n_m", "1e5"},
-            {"contact_tracking_mm", "0.001"}, {"stick_stiffness_ratio", "1"},
-            {"layer_time_constant_ms", "0.1"}};
-  }
-  explicit Settings(const std::map<std::string, std::string>& s) {
-    for (const auto& [k, v] : s) {
-      auto num = [&](double lo, double hi) { return ff::setting_number(k, v, lo, hi); };
-      if (k == "elastic_modulus_mpa") elastic_modulus = num(1e-3, 1e6) * 1e6;
-      else if (k == "layer_thickness_mm") layer_thickness = num(1e-3, 100) * 1e-3;
-      else if (k == "impact_speed_m_s") impact_speed = num(1e-3, 100);
-      else if (k == "transition_velocity_mm_s") transition_velocity = num(1e-3, 1e4) * 1e-3;
-      else if (k == "accuracy") accuracy = num(1e-8, 0.1);
-      else if (k == "integrator") {
-        if (v != "rk-merson" && v != "rk3" && v != "semi-explicit-euler2" && v != "cpodes")
-          throw std::invalid_argument("settings.integrator: '" + v +
-                                      "' is not a simbody integrator; known: rk-merson, rk3, semi-explicit-euler2, cpodes");
-        integrator = v;
-      } else if (k == "motor_band_mm_s") motor_band = num(1e-3, 1e4) * 1e-3;
-      else if (k == "coupling_gain") coupling_gain = num(0, 1e4);
-      else if (k == "coupling_stiffness_n_m") coupling_stiffness = num(0, 1e6);
-      else if (k == "coupling_damping_n_s_m") coupling_damping = num(0, 1e3);
-      else if (k == "stop_stiffness_n_m") stop_stiffness = num(1, 1e9);
-      else if (k == "contact_tracking_mm") contact_tracking = num(0, 1) * 1e-3;
-      else if (k == "stick_stiffness_ratio") stick_stiffness_ratio = num(0, 100);
-      else if (k == "layer_time_constant_ms") layer_time_constant = num(0, 100) * 1e-3;
-      else throw ff::unknown_setting("simbody", k, defaults());
-    }
-  }
+  double elastic_modulus;      // Pa
+  double layer_thickness;      // m
+  double impact_speed;         // m/s: the speed at which the restitution is met
+  double transition_velocity;  // m/s (Simbody's default 10 mm/s)
+  double accuracy;
+  std::string integrator;
+  double motor_band;  // m/s: speed error at which the finger motor saturates
+  double coupling_gain;
+  double coupling_stiffness;
+  double coupling_damping;
+  double stop_stiffness;         // N/m: the joint-travel stops
+  double contact_tracking_m;     // see ContactQuery::find_tracked
+  double stick_stiffness_ratio;  // tangential stick spring / normal stiffness (0: viscous friction only)
+  double layer_time_constant;    // s: the layer's damping c = k·τ, normal and stick spring
 };
+
+const std::vector<ff::SettingSpec<Settings>>& settings_table() {
+  static const std::vector<ff::SettingSpec<Settings>> table = [] {
+    std::vector<ff::SettingSpec<Settings>> t{
+        {"elastic_modulus_mpa", "10", 1e-3, 1e6, 1e6, &Settings::elastic_modulus},
+        {"layer_thickness_mm", "1", 1e-3, 100, 1e-3, &Settings::layer_thickness},
+        {"impact_speed_m_s", "0.1", 1e-3, 100, 1, &Settings::impact_speed},
+        {"transition_velocity_mm_s", "10", 1e-3, 1e4, 1e-3, &Settings::transition_velocity},
+        {"accuracy", "1e-2", 1e-8, 0.1, 1, &Settings::accuracy},
+        {"integrator", "semi-explicit-euler2", 0, 0, 1, &Settings::integrator, {"rk-merson", "rk3", "semi-explicit-euler2", "cpodes"}},
+        {"motor_band_mm_s", "50", 1e-3, 1e4, 1e-3, &Settings::motor_band},
+        {"stop_stiffness_n_m", "1e5", 1, 1e9, 1, &Settings::stop_stiffness},
+        {"stick_stiffness_ratio", "1", 0, 100, 1, &Settings::stick_stiffness_ratio},
+        {"layer_time_constant_ms", "0.1", 0, 100, 1e-3, &Settings::layer_time_constant}};
+    ff::add_shared_settings(t);
+    return t;
+  }();
+  return table;
+}
+
+Settings parse(const std::map<std::string, std::string>& given) { return ff::parse_settings(settings_table(), given, "simbody"); }
 
 SimTK::Vec3 to_simtk(const ff::Vec3& v) { return SimTK::Vec3(v.x(), v.y(), v.z()); }
 ff::Vec3 from_simtk(const SimTK::Vec3& v) { return ff::Vec3(v[0], v[1], v[2]); }
@@ -142,7 +133,7 @@ class ContactForces : public SimTK::Force::Custom::Implementation {
 
 class SimbodyWorld final : public ff::World {
  public:
-  SimbodyWorld(const ff::WorldDesc& d) : desc_(d), set_(d.settings), matter_(system_), forces_(system_) {
+  SimbodyWorld(const ff::WorldDesc& d) : desc_(d), set_(parse(d.settings)), matter_(system_), forces_(system_) {
     system_.setUpDirection(SimTK::ZAxis);
     SimTK::Force::UniformGravity(forces_, matter_, to_simtk(d.gravity_W));
     dissipation_ = (1 - std::clamp(d.material.restitution, 0.0, 1.0)) / set_.impact_speed;
@@ -385,7 +376,7 @@ class SimbodyWorld final : public ff::World {
   // for ContactForces
   void apply_contacts(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& body_forces) const {
     body_motion(s);
-    query_->find_tracked(X_WB_, false, set_.contact_tracking, points_);
+    query_->find_tracked(X_WB_, false, set_.contact_tracking_m, points_);
     // summed per body as a force and a moment about its origin (thousands of points, one
     // spatial force per body handed to Simbody)
     F_W_.assign(desc_.bodies.size(), ff::Vec3::Zero());
@@ -413,7 +404,7 @@ class SimbodyWorld final : public ff::World {
     contacts_.clear();
     if (!query_) return;
     body_motion(s);
-    query_->find_tracked(X_WB_, false, set_.contact_tracking, points_);
+    query_->find_tracked(X_WB_, false, set_.contact_tracking_m, points_);
     // The query lists each pair's samples together; report each pair as at most kReportPoints
     // points (the constraint engines' manifold size), so records and the wrench-space index see
     // comparable contact sets: the deepest sample, then the farthest from those kept, each
@@ -507,14 +498,13 @@ void FingerDrive::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::Spatial
 
 class SimbodyEngine final : public ff::Engine {
  public:
-  std::map<std::string, std::string> default_settings() const override { return Settings::defaults(); }
+  std::map<std::string, std::string> default_settings() const override { return ff::setting_defaults(settings_table()); }
   double friction_transition_velocity_m_s(const std::map<std::string, std::string>& settings) const override {
-    return Settings(settings).transition_velocity;  // used by the regularized branch only; Simbody sticks (stick spring)
+    return parse(settings).transition_velocity;  // used by the regularized branch only; Simbody sticks (stick spring)
   }
   std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, Coulomb friction with a stick spring)"; }
   std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override {
-    Settings check(d.settings);  // throws std::invalid_argument naming a bad setting
-    (void)check;
+    parse(d.settings);  // throws std::invalid_argument naming a bad setting
     try {
       return std::make_unique<SimbodyWorld>(d);
     } catch (const SimTK::Exception::Base& e) {

@@ -173,6 +173,46 @@ TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
   }
 }
 
+// Each setting is declared once (sdk/engine_settings.hpp): the defaults an engine reports are
+// what it uses when a key is omitted, so writing them all out changes nothing, bit for bit — a
+// default written twice (a field initializer beside the reported text) could disagree. The
+// block slides on the incline above its friction angle for 0.2 s, with every contact force.
+TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
+  const double theta = std::atan(0.4) + 3 * std::numbers::pi / 180;
+  auto trajectory = [&](const std::map<std::string, std::string>& settings) {
+    WorldDesc d = incline(theta, 0.4);
+    d.settings = settings;
+    auto w = engine_->build(d);
+    std::vector<double> out;
+    for (int i = 0; i < 200; ++i) {
+      w->step();
+      const BodyState s = w->body_state(1);
+      out.insert(out.end(), s.X_WB.matrix().data(), s.X_WB.matrix().data() + 16);
+      out.insert(out.end(), s.v_WB.data(), s.v_WB.data() + 3);
+      for (const Contact& c : w->contacts()) out.insert(out.end(), c.f_a_W.data(), c.f_a_W.data() + 3);
+    }
+    return out;
+  };
+  const std::map<std::string, std::string> defaults = engine_->default_settings();
+  ASSERT_FALSE(defaults.empty());
+  const std::vector<double> omitted = trajectory({}), written = trajectory(defaults);
+  ASSERT_EQ(omitted.size(), written.size());
+  EXPECT_TRUE(omitted == written) << "the engine's defaults, written out, change its trajectory";
+  // and a setting out of its declared range is refused naming the key and the range
+  for (const auto& [key, value] : defaults) {
+    if (parse_number(value)) {
+      WorldDesc d = incline(0, 0.4);
+      d.settings[key] = "1e30";
+      try {
+        engine_->build(d);
+        ADD_FAILURE() << key << " = 1e30 was accepted";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("settings." + key), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);
 
 // The per-engine suites run over the engines the registry finds, so an engine plugin that fails
