@@ -1,6 +1,7 @@
 // `fingerforge plugins`: what the registry found, and what it refused and why.
 #include "common.hpp"
 #include "fingerforge/registry.hpp"
+#include "fingerforge/sdk/engine.hpp"
 
 namespace ff::cli {
 
@@ -12,11 +13,14 @@ Command add_plugins_command(CLI::App& app) {
             const Registry& reg = Registry::global();
             if (*json) {
               nlohmann::json out{{"plugins", nlohmann::json::array()}, {"refused", nlohmann::json::array()}};
-              for (const auto& p : reg.plugins())
-                out["plugins"].push_back({{"kind", to_string(p.kind)}, {"name", p.name}, {"version", p.version},
-                                          {"description", p.description}, {"capabilities", p.capabilities},
-                                          {"aliases", p.aliases}, {"interface_version", interface_version(p.kind)},
-                                          {"path", p.path.string()}});
+              for (const auto& p : reg.plugins()) {
+                nlohmann::json j{{"kind", to_string(p.kind)}, {"name", p.name}, {"version", p.version},
+                                 {"description", p.description}, {"capabilities", p.capabilities},
+                                 {"aliases", p.aliases}, {"interface_version", interface_version(p.kind)},
+                                 {"path", p.path.string()}};
+                if (p.kind == PluginKind::Engine) j["default_settings"] = reg.create<Engine>(p.name)->default_settings();
+                out["plugins"].push_back(j);
+              }
               for (const auto& r : reg.refusals()) out["refused"].push_back({{"path", r.path.string()}, {"reason", r.reason}});
               std::cout << out.dump(2) << '\n';
               return kExitOk;
@@ -31,6 +35,10 @@ Command add_plugins_command(CLI::App& app) {
               }
               std::cout << "      " << to_string(p.kind) << " interface " << interface_version(p.kind) << ", capabilities:";
               for (const auto& c : p.capabilities) std::cout << ' ' << c;
+              if (p.kind == PluginKind::Engine) {
+                std::cout << "\n      settings (defaults):";
+                for (const auto& [k, v] : reg.create<Engine>(p.name)->default_settings()) std::cout << ' ' << k << '=' << v;
+              }
               std::cout << "\n      path: " << p.path.string() << '\n';
             }
             if (!reg.refusals().empty()) {

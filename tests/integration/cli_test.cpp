@@ -1,5 +1,7 @@
 // The fingerforge program end to end: exit codes, messages and JSON of each command.
 #include <gtest/gtest.h>
+
+#include "fingerforge/sdk/engine.hpp"
 #include <nlohmann/json.hpp>
 
 #include <array>
@@ -48,7 +50,14 @@ TEST(Cli, PluginsListsOdeWithCapabilities) {
       found = true;
       EXPECT_FALSE(p["capabilities"].empty());
       EXPECT_FALSE(p["path"].template get<std::string>().empty());
+      EXPECT_EQ(p["interface_version"], FF_SDK_ENGINE_VERSION);
+      EXPECT_EQ(p["default_settings"]["surface_layer_mm"], "0.05") << p.dump();  // its settings table
     }
+  // the method names of scenarios are the generators' own aliases
+  bool ifm = false;
+  for (const auto& p : j["plugins"])
+    if (p["kind"] == "fingers" && p["name"] == "ifm-imprint") ifm = p["aliases"] == nlohmann::json::array({"ifm"});
+  EXPECT_TRUE(ifm) << r.out;
   EXPECT_TRUE(found) << r.out;
 }
 
