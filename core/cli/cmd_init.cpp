@@ -30,7 +30,7 @@ using namespace units;
 namespace {
 
 struct InitOptions {
-  std::string part, gripper, out, engine = "ode";
+  std::string part, gripper, out, engine = kDefaultEngine;
   double mass_g = 0, density_g_cm3 = 0, mu = 0.4, force_n = 0;
   int pose = 1, grasp = 1, candidates = 4, grasps = 8, threads = 0;
   long seed = 1;
@@ -86,7 +86,7 @@ struct ScenarioText {
   Pose X_WO, X_OT;
   Sizing sizing;
   int evaluation_grasps = 20;
-  std::string engine = "ode";
+  std::string engine = kDefaultEngine;
   long seed = 1;
 };
 

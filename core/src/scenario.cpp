@@ -364,7 +364,7 @@ void read_experiments(Fields& f, Scenario& s, const std::filesystem::path&) {
 
 // engine: the physics engine and its settings
 void read_engine(Fields& f, Scenario& s, const std::filesystem::path&) {
-  s.engine.name = f.string("name", "ode");
+  s.engine.name = f.string("name", kDefaultEngine);
   if (f.has("settings")) {
     const YAML::Node set = f.node("settings");
     if (!set.IsMap()) f.fail_key("settings", "a map of setting: value was expected");

@@ -10,6 +10,10 @@
 
 namespace ff {
 
+/// The engine of a scenario that names none (`engine.name`), and of `init`'s scenarios: the one
+/// place core names an engine.
+inline constexpr const char* kDefaultEngine = "ode";
+
 /// Parses and validates a scenario file. Throws InputError("file:line:col: field: what was
 /// expected") for unknown keys, missing required keys, wrong types and out-of-range values.
 Scenario load_scenario(const std::filesystem::path& file);

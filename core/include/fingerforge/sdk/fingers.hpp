@@ -31,7 +31,9 @@
 #include "fingerforge/sdk/plugin.hpp"
 #include "fingerforge/sdk/scenario.hpp"
 
-#define FF_SDK_FINGERS_VERSION 1u
+// 1: the first versioned fingers interface (2026-12-18).
+// 2: EngineSpec::name is empty unless the scenario names an engine (core fills in its default).
+#define FF_SDK_FINGERS_VERSION 2u
 
 namespace ff {
 

@@ -187,7 +187,7 @@ struct SweepAxis {
 };
 
 struct EngineSpec {
-  std::string name = "ode";
+  std::string name;  ///< the scenario's engine.name, or core's default engine
   std::map<std::string, std::string> settings;
 };
 
