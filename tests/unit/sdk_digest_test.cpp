@@ -196,6 +196,30 @@ TEST(SdkDigest, EveryHeaderOfTheSdkIsInAnInterfaceOrAUtility) {
       EXPECT_FALSE(record.utilities.count(h)) << h << " is listed as a utility but the " << i.name << " interface includes it";
 }
 
+// The plugins of this tree are built the way a stranger's is: against the SDK alone. Linking
+// catches a call into core (--no-undefined); this catches an include of a core header, which
+// could compile inline code of core's into a plugin unnoticed.
+TEST(SdkDigest, InTreePluginsIncludeOnlyTheSdk) {
+  const std::filesystem::path root(FF_SOURCE_DIR);
+  std::size_t files = 0;
+  for (const char* folder : {"engines", "plugins", "tests/plugins", "tests/sdk"})
+    for (const auto& e : std::filesystem::recursive_directory_iterator(root / folder)) {
+      const std::string ext = e.path().extension().string();
+      if (ext != ".cpp" && ext != ".hpp") continue;
+      ++files;
+      std::istringstream lines(read_text(e.path()));
+      int n = 0;
+      for (std::string line; std::getline(lines, line);) {
+        ++n;
+        const std::size_t at = line.find("#include \"fingerforge/");
+        if (at == std::string::npos) continue;
+        EXPECT_EQ(line.find("#include \"fingerforge/sdk/"), at)
+            << e.path().string() << ":" << n << ": a plugin includes a core header: " << line;
+      }
+    }
+  EXPECT_GT(files, 15u);
+}
+
 // The digest sees what matters and ignores what does not.
 TEST(SdkDigest, CommentsAndSpacingDoNotCountButCodeDoes) {
   EXPECT_EQ(normalized("int a;  // the count\n  double  b; /* m */\n"), normalized("int a;\ndouble b;"));
