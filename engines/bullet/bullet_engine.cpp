@@ -1,5 +1,5 @@
 // The Bullet engine (Bullet 3.24, double precision). Contacts come from core
-// (contact_api.hpp): Bullet's own collision detection is switched off (every body is added
+// (sdk/contact.hpp): Bullet's own collision detection is switched off (every body is added
 // with collision group and mask 0, so its broad phase pairs nothing), and before each step a
 // pre-tick callback turns core's manifold of every touching pair into Bullet persistent
 // manifolds (at most 4 points each, so a pair may take several), which the sequential-impulse

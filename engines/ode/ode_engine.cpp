@@ -1,4 +1,4 @@
-// The ODE engine. Contacts come from core (contact_api.hpp): before each step the world asks
+// The ODE engine. Contacts come from core (sdk/contact.hpp): before each step the world asks
 // its ContactQuery for the manifold of every touching pair and makes each point a contact joint,
 // a dContactApprox1 friction pyramid with μ as a coefficient. ODE's own collision (geoms,
 // spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object

@@ -1,6 +1,6 @@
 // The Simbody engine (built as C++17: Simbody.h does not compile as C++20). Bodies are Simbody
 // mobilized bodies integrated by an error-controlled integrator. Contact is compliant, on core's
-// contact points (contact_api.hpp): at every force evaluation of the integrator the world asks
+// contact points (sdk/contact.hpp): at every force evaluation of the integrator the world asks
 // its ContactQuery for every surface sample inside another body's field and applies, at each,
 //   normal force   f_n = (E/h)·A·(δ·(1 + 3/2·c·δ̇) + τ·δ̇), ≥ 0    elastic foundation of a layer
 //                  of modulus E and thickness h under the sample's area A, Hunt–Crossley damping

@@ -303,7 +303,7 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
   EXPECT_GE(touching, 390);  // the comparison is of real contacts, not of empty lists
 }
 
-// find_tracked (contact_api.hpp): a pair's points carried with its bodies while they have moved
+// find_tracked (sdk/contact.hpp): a pair's points carried with its bodies while they have moved
 // less than the tolerance relative to each other, and found afresh beyond it. A 10 mm cube
 // pressed 0.1 mm into a slab (and into the ground plane): moved 4 µm further in and 3 µm
 // sideways, each point is 4 µm deeper and has moved half the way (it is the midpoint of the

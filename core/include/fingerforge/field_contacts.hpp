@@ -1,5 +1,5 @@
 // The contact model core builds for every world: each body's SolidField, and per step the
-// samples of each body inside another's field (see solid_field.hpp and contact_api.hpp).
+// samples of each body inside another's field (see solid_field.hpp and sdk/contact.hpp).
 #pragma once
 #include <memory>
 #include <vector>

@@ -38,7 +38,7 @@ class Optimizer;
 
 /// The kind of plugin that implements interface T: a plugin is only ever created as the
 /// interface of its own kind (no other T compiles), so a fingers plugin can never be cast to an
-/// Engine. The interfaces: engine_api.hpp, fingers_api.hpp, optimizer_api.hpp.
+/// Engine. The interfaces: sdk/engine.hpp, sdk/fingers.hpp, sdk/optimizer.hpp.
 template <class T>
 struct PluginInterface;  // undefined: T is not a plugin interface
 template <>

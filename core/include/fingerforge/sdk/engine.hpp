@@ -2,7 +2,7 @@
 // from an engine-neutral description — bodies, the gripper's joints and drives, and core's
 // contact model — and steps it; it reports poses, joint positions and the contacts with the
 // forces it applied. It has no collision code of its own: every contact comes from core's
-// ContactQuery (contact_api.hpp), so engines differ only in their dynamics. It never decides
+// ContactQuery (contact.hpp), so engines differ only in their dynamics. It never decides
 // whether a grasp succeeded: core's GraspProtocol does that.
 //
 // Units SI. Frames: W world (z up), B a body's frame. Gravity along −z_W.
