@@ -234,11 +234,11 @@ double replay_ms(const Engine& engine, const std::deque<Recording>& recordings) 
   return ms_since(t0);
 }
 
-// What building an engine world costs against the grasp it is built for (issue 18 item 3: is a
-// compiled model with a world reset worth it?). Per engine, the bracket and cube grasps' worlds
-// (the descriptions the protocol built, recorded) built again 20 times each, against the grasp.
-int bench_build(int repeats) {
-  std::printf("%-10s %-6s %12s %12s %10s\n", "scenario", "engine", "grasp_ms", "build_ms", "build/grasp");
+// For the cube and the bracket and each benchmarked engine: the engine, a recorder of the worlds
+// it builds, and a simulator on the recorder whose settled pose is already cached (not part of a
+// grasp). `body(name, engine_name, engine, recorder, sim, scenario)`.
+template <class Body>
+void for_each_recorded_setup(Body body) {
   for (const char* name : {"cube", "bracket"}) {
     const Scenario s = load_scenario(scenario_file(name));
     const TriMesh object = load_solid(s.object.mesh, "object");
@@ -247,48 +247,52 @@ int bench_build(int repeats) {
       const RecordingEngine recorder(*engine);
       const GraspSimulator sim = make_sim(recorder, s, object, false);
       sim.nominal_record();
-      std::vector<double> grasp, build;
-      for (int i = 0; i < repeats; ++i) {
-        recorder.recordings.clear();
-        const auto t0 = Clock::now();
-        sim.run(s.X_OT_nominal);
-        grasp.push_back(ms_since(t0));
-        const auto t1 = Clock::now();
-        for (int k = 0; k < 20; ++k)
-          for (const Recording& r : recorder.recordings) engine->build(r.desc);
-        build.push_back(ms_since(t1) / 20);
-      }
-      std::printf("%-10s %-6s %12.2f %12.3f %10.4f\n", name, e.c_str(), median(grasp), median(build),
-                  median(build) / median(grasp));
+      body(name, e, *engine, recorder, sim, s);
     }
   }
+}
+
+// What building an engine world costs against the grasp it is built for (issue 18 item 3: is a
+// compiled model with a world reset worth it?). Per engine, the bracket and cube grasps' worlds
+// (the descriptions the protocol built, recorded) built again 20 times each, against the grasp.
+int bench_build(int repeats) {
+  std::printf("%-10s %-6s %12s %12s %10s\n", "scenario", "engine", "grasp_ms", "build_ms", "build/grasp");
+  for_each_recorded_setup([&](const char* name, const std::string& e, const Engine& engine, const RecordingEngine& recorder,
+                              const GraspSimulator& sim, const Scenario& s) {
+    std::vector<double> grasp, build;
+    for (int i = 0; i < repeats; ++i) {
+      recorder.recordings.clear();
+      const auto t0 = Clock::now();
+      sim.run(s.X_OT_nominal);
+      grasp.push_back(ms_since(t0));
+      const auto t1 = Clock::now();
+      for (int k = 0; k < 20; ++k)
+        for (const Recording& r : recorder.recordings) engine.build(r.desc);
+      build.push_back(ms_since(t1) / 20);
+    }
+    std::printf("%-10s %-6s %12.2f %12.3f %10.4f\n", name, e.c_str(), median(grasp), median(build),
+                median(build) / median(grasp));
+  });
   return 0;
 }
 
 int bench_overhead(int repeats) {
   std::printf("%-10s %-6s %12s %12s %8s %10s\n", "scenario", "engine", "protocol_ms", "replay_ms", "ratio", "steps");
-  for (const char* name : {"cube", "bracket"}) {
-    const Scenario s = load_scenario(scenario_file(name));
-    const TriMesh object = load_solid(s.object.mesh, "object");
-    for (const std::string& e : bench_engines()) {
-      const auto engine = Registry::global().create<Engine>(e);
-      const RecordingEngine recorder(*engine);
-      const GraspSimulator sim = make_sim(recorder, s, object, false);
-      sim.nominal_record();  // the settled pose, cached: not part of a grasp
-      std::vector<double> proto, raw;
-      long steps = 0;
-      for (int i = 0; i < repeats; ++i) {
-        recorder.recordings.clear();
-        const auto t0 = Clock::now();
-        const GraspRecord r = sim.run(s.X_OT_nominal);
-        proto.push_back(ms_since(t0));
-        steps = r.steps;
-        raw.push_back(replay_ms(*engine, recorder.recordings));
-      }
-      std::printf("%-10s %-6s %12.1f %12.1f %8.3f %10ld\n", name, e.c_str(), median(proto), median(raw),
-                  median(proto) / median(raw), steps);
+  for_each_recorded_setup([&](const char* name, const std::string& e, const Engine& engine, const RecordingEngine& recorder,
+                              const GraspSimulator& sim, const Scenario& s) {
+    std::vector<double> proto, raw;
+    long steps = 0;
+    for (int i = 0; i < repeats; ++i) {
+      recorder.recordings.clear();
+      const auto t0 = Clock::now();
+      const GraspRecord r = sim.run(s.X_OT_nominal);
+      proto.push_back(ms_since(t0));
+      steps = r.steps;
+      raw.push_back(replay_ms(engine, recorder.recordings));
     }
-  }
+    std::printf("%-10s %-6s %12.1f %12.1f %8.3f %10ld\n", name, e.c_str(), median(proto), median(raw),
+                median(proto) / median(raw), steps);
+  });
   return 0;
 }
 
