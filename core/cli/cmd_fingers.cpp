@@ -150,7 +150,7 @@ Command add_fingers_command(CLI::App& app) {
   sub->add_option("-o,--output", *out, "Folder to write left.stl, right.stl and fingers.json into")->required();
   sub->add_flag("--json", *json, "Print fingers.json on stdout too");
   return {sub, [=] {
-            const Scenario s = load_scenario(opt->scenario);
+            const Scenario s = load_checked_scenario(opt->scenario);
             const TriMesh object = load_solid(s.object.mesh, "object");
             const FingerChoice choice = choose_fingers(*opt, s, object);
             GeneratedFingers g = choice.fingers;

@@ -299,7 +299,7 @@ int run_init(const InitOptions& o) {
     t.grasp_note = n.str();
   }
   write_file_atomic(tmp / "scenario.yaml", scenario_yaml(name, t));
-  (void)load_scenario(tmp / "scenario.yaml");  // read back by the real parser before it is handed over
+  (void)load_checked_scenario(tmp / "scenario.yaml");  // read back by the real parser before it is handed over
   if (std::filesystem::exists(out)) std::filesystem::remove(out);  // empty (checked above)
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
   std::filesystem::rename(tmp, out);

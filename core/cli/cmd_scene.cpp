@@ -27,7 +27,7 @@ Command add_scene_command(CLI::App& app) {
   sub->add_option("-o,--output", *out, "Folder for the scene files")->required();
   sub->add_option("--png", *png, "Render the scene to this PNG (openscad; xvfb-run without a display)");
   return {sub, [=] {
-            const Scenario s = load_scenario(opt->scenario);
+            const Scenario s = load_checked_scenario(opt->scenario);
             const TriMesh object = load_solid(s.object.mesh, "object");
             const FingerChoice choice = choose_fingers(*opt, s, object);
             const GraspModel m = compile_model(s, choice.fingers.pair, &object);

@@ -23,7 +23,7 @@ Command add_validate_command(CLI::App& app) {
   sub->add_option("SCENARIO", *file, "Scenario YAML file")->required();
   sub->add_flag("--json", *json, "Print one JSON object on stdout");
   return {sub, [=] {
-            const Scenario s = load_scenario(*file);
+            const Scenario s = load_checked_scenario(*file);
             const TriMesh object = load_solid(s.object.mesh, "object");
             const Aabb box = bounding_box(object);
             const double volume_m3 = signed_volume(object);
@@ -113,12 +113,16 @@ Command add_validate_command(CLI::App& app) {
                 {"contact_geometry", contact},
                 {"quality_weights", s.quality.weights},
                 {"seed", s.seed}};
-            if (s.fingers.pfo) {
+            {
+              // the method's parameters, as its plugin declares them with the scenario's overrides
               nlohmann::json params = nlohmann::json::array();
-              for (const auto& p : s.fingers.pfo->params)
-                params.push_back({{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"min", p.min}, {"max", p.max},
-                                  {"fixed", p.fixed}});
-              out["fingers"]["pfo"] = {{"script", s.fingers.pfo->script.string()}, {"parameters", params}};
+              if (!reg.names(PluginKind::Fingers).empty())
+                for (const auto& p : load_finger_method(reg, s, s.fingers.method).params)
+                  params.push_back({{"name", p.name}, {"unit", p.unit}, {"start", p.start}, {"min", p.min},
+                                    {"max", p.max}, {"fixed", p.fixed}});
+              out["fingers"]["parameters"] = params;
+              out["fingers"]["sections"] = nlohmann::json::array();
+              for (const auto& [name, node] : s.fingers.sections) out["fingers"]["sections"].push_back(name);
             }
             if (*json) {
               std::cout << out.dump(2) << '\n';

@@ -61,7 +61,7 @@ void add_alignment_weights_option(CLI::App& sub, SessionOptions& o) {
       ->check(CLI::IsMember({"paper", "code"}));
 }
 
-Session::Session(const SessionOptions& o) : scenario(load_scenario(o.scenario)), object(load_solid(scenario.object.mesh, "object")) {
+Session::Session(const SessionOptions& o) : scenario(load_checked_scenario(o.scenario)), object(load_solid(scenario.object.mesh, "object")) {
   if (!o.alignment_weights.empty()) scenario.alignment.weights = o.alignment_weights;
   engine_name = o.engine.empty() ? scenario.engine.name : o.engine;
   engine_settings = o.engine.empty() || o.engine == scenario.engine.name ? scenario.engine.settings

@@ -8,6 +8,30 @@
 #include "fingerforge/sdk/number_text.hpp"
 
 namespace ff {
+void check_finger_sections(const Scenario& s, const Registry& registry) {
+  for (const auto& [name, node] : s.fingers.sections) {
+    const PluginInfo* plugin = registry.find(PluginKind::Fingers, name);
+    if (!plugin) {
+      std::string known;
+      for (const PluginInfo& p : registry.plugins())
+        if (p.kind == PluginKind::Fingers) {
+          known += (known.empty() ? "" : ", ") + p.name;
+          for (const std::string& a : p.aliases) known += ", " + a;
+        }
+      throw InputError(s.file.string() + (node.line > 0 ? ":" + std::to_string(node.line) + ":" + std::to_string(node.column) : "") +
+                       ": fingers." + name + ": unknown key; expected one of: base, tcp_depth_mm, method, min_wall_mm, "
+                       "wall_check_cell_mm, or the section of a fingers plugin: " + (known.empty() ? "(none found)" : known));
+    }
+    (void)registry.create<FingerGenerator>(plugin->name)->parameters(s);  // reads and checks its section
+  }
+}
+
+Scenario load_checked_scenario(const std::filesystem::path& file) {
+  Scenario s = load_scenario(file);
+  check_finger_sections(s, Registry::global());
+  return s;
+}
+
 ParamValues resolve_values(const std::vector<ParamSpec>& specs, const ParamValues& given) {
   ParamValues out;
   for (const auto& p : specs) out[p.name] = p.start;

@@ -4,6 +4,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "fingerforge/sdk/error.hpp"
@@ -65,32 +66,6 @@ Pose read_pose(Fields f) {
 }
 
 // Parameters: {name_unit: {start, min, max, fixed}} where the key's suffix is the unit.
-std::vector<ParamSpec> read_params(Fields f) {
-  std::vector<ParamSpec> out;
-  for (const std::string& key : f.keys()) {
-    ParamSpec p;
-    const auto us = key.rfind('_');
-    const std::string suffix = us == std::string::npos ? "" : key.substr(us + 1);
-    if (suffix == "mm" || suffix == "deg") {
-      p.name = key.substr(0, us);
-      p.unit = suffix;
-    } else {
-      p.name = key;
-    }
-    Fields pf = f.map(key);
-    p.start = pf.number("start");
-    p.fixed = pf.boolean("fixed", false);
-    p.min = pf.number("min", p.start);
-    p.max = pf.number("max", p.start);
-    pf.finish();
-    if (p.min > p.max) pf.fail_key("min", "min is greater than max");
-    if (p.start < p.min || p.start > p.max) pf.fail_key("start", "start lies outside [min, max]");
-    out.push_back(p);
-  }
-  f.finish();
-  return out;
-}
-
 PerturbationSpec read_perturbation(Fields f, PerturbationSpec d) {
   d.grasps = f.integer_in("grasps", 0, 1000000, d.grasps);
   d.position_m = f.number_in("position_mm", 0, 1000, d.position_m * kMToMm) * kMmToM;
@@ -230,8 +205,32 @@ void read_gripper(Fields& f, Scenario& s, const std::filesystem::path& dir) {
   f.finish();
 }
 
-// fingers: the base shapes, the TCP depth, the method and its sections
-void read_fingers(Fields& f, Scenario& s, const std::filesystem::path& dir) {
+// A YAML node as the SDK's SectionNode (what plugins read their sections from).
+SectionNode section_node(const YAML::Node& n, const std::filesystem::path& file) {
+  SectionNode out;
+  const YAML::Mark m = n.Mark();
+  out.line = m.line >= 0 ? m.line + 1 : 0;
+  out.column = m.line >= 0 ? m.column + 1 : 0;
+  if (n.IsScalar()) {
+    out.kind = SectionNode::Kind::Scalar;
+    out.scalar = n.Scalar();
+  } else if (n.IsSequence()) {
+    out.kind = SectionNode::Kind::Sequence;
+    for (const auto& item : n) out.items.push_back(section_node(item, file));
+  } else if (n.IsMap()) {
+    out.kind = SectionNode::Kind::Map;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar())
+        throw InputError(yaml::location(file, kv.first.Mark()) + ": a key must be a plain name, not a list or a map");
+      out.keys.push_back(kv.first.Scalar());
+      out.items.push_back(section_node(kv.second, file));
+    }
+  }
+  return out;
+}
+
+// fingers: the base shapes, the TCP depth, the method; the plugins' sections kept for them
+void read_fingers(Fields& f, Scenario& s, const std::filesystem::path&) {
   Fields base = f.map("base");
   s.fingers.left = read_shape(base.map("left"));
   s.fingers.right = read_shape(base.map("right"));
@@ -240,27 +239,11 @@ void read_fingers(Fields& f, Scenario& s, const std::filesystem::path& dir) {
   s.fingers.method = f.string("method", "pfo");
   s.fingers.min_wall_m = f.number_in("min_wall_mm", 0.1, 100, 1.0) * kMmToM;
   s.fingers.wall_check_cell_m = f.number_in("wall_check_cell_mm", 0.05, 5, 0.5) * kMmToM;
-  if (f.has("pfo")) {
-    Fields pf = f.map("pfo");
-    PfoSpec pfo;
-    pfo.script = relative_file(pf, "script", dir, {".scad"});
-    pfo.params = read_params(pf.map("parameters"));
-    pfo.timeout_s = pf.number_in("timeout_s", 1, 3600, 120.0);
-    pf.finish();
-    s.fingers.pfo = pfo;
-  } else {
-    f.node("pfo", false);
-  }
-  if (f.has("ifm")) {
-    Fields inf = f.map("ifm");
-    s.fingers.ifm.cell_m = inf.number_in("cell_mm", 0.05, 5, 0.5) * kMmToM;
-    if (inf.has("parameters")) s.fingers.ifm.params = read_params(inf.map("parameters"));
-    else inf.node("parameters", false);
-    inf.finish();
-  } else {
-    f.node("ifm", false);
-  }
-  if (s.fingers.method == "pfo" && !s.fingers.pfo) f.fail_key("method", "method is pfo but no fingers.pfo section is given");
+  // Every other key is a fingers plugin's own section, read by that plugin (finger_design.cpp,
+  // check_finger_sections): kept as written, with where it was written.
+  const std::set<std::string> core_keys{"base", "tcp_depth_mm", "method", "min_wall_mm", "wall_check_cell_mm"};
+  for (const std::string& key : f.keys())
+    if (!core_keys.count(key)) s.fingers.sections[key] = section_node(f.node(key, false), f.file());
   f.finish();
 }
 
@@ -441,6 +424,14 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& fi
   s.alignment.p_OR = s.alignment.reference == "grasp_point" ? Vec3(s.X_OT_nominal.translation()) : Vec3(Vec3::Zero());
   top.finish();
   return s;
+}
+
+SectionNode parse_section(const std::string& yaml_text, const std::filesystem::path& file) {
+  try {
+    return section_node(YAML::Load(yaml_text), file);
+  } catch (const YAML::Exception& e) {
+    throw InputError(yaml::location(file, e.mark) + ": " + e.msg);
+  }
 }
 
 Scenario load_scenario(const std::filesystem::path& file) { return parse_scenario(read_file(file), file); }

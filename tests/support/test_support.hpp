@@ -28,5 +28,16 @@ ShellRun run_shell(const std::string& command_line);
 void write_text(const std::filesystem::path& p, const std::string& text);
 std::filesystem::path source_dir();
 std::filesystem::path scenario(const std::string& name);  ///< scenarios/<name>/scenario.yaml
+}  // namespace ff::test
+
+namespace ff {
+struct Scenario;
+}
+namespace ff::test {
+/// Sets `fingers.<dotted path>` of a loaded scenario's plugin sections to the YAML `value` (a
+/// scalar or a flow map), creating maps on the way, replacing a key in place (file order kept).
+void set_section(Scenario& s, const std::string& dotted_path, const std::string& yaml_value);
+/// The IFM height-field cell the scenario asks for (fingers.ifm.cell_mm, default 0.5 mm), m.
+double ifm_cell_m(const Scenario& s);
 
 }  // namespace ff::test

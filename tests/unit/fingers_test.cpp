@@ -179,7 +179,7 @@ TEST(PfoOpenscad, FailingAndHangingScriptsAreRefusedNamingTheScript) {
   test::TempDir dir;
   Case u = setup(test::scenario("bracket"), "pfo");
   test::write_text(dir / "broken.scad", "cube(1) // missing semicolon\nsphere(;\n");
-  u.s.fingers.pfo->script = dir / "broken.scad";
+  test::set_section(u.s, "pfo.script", (dir / "broken.scad").string());
   try {
     generate_fingers(u.method, u.s, u.object, {});
     FAIL() << "a broken script was accepted";
@@ -187,8 +187,8 @@ TEST(PfoOpenscad, FailingAndHangingScriptsAreRefusedNamingTheScript) {
     EXPECT_NE(std::string(e.what()).find("broken.scad"), std::string::npos) << e.what();
   }
   test::write_text(dir / "slow.scad", "minkowski() { sphere(5, $fn=120); rotate([10,20,30]) sphere(5, $fn=120); }\n");
-  u.s.fingers.pfo->script = dir / "slow.scad";
-  u.s.fingers.pfo->timeout_s = 1;
+  test::set_section(u.s, "pfo.script", (dir / "slow.scad").string());
+  test::set_section(u.s, "pfo.timeout_s", "1");
   try {
     generate_fingers(u.method, u.s, u.object, {});
     FAIL() << "a hanging script was accepted";
@@ -205,7 +205,7 @@ TEST(IfmImprint, BracketAndHeatshieldAtStartAndBoundsArePrintable) { expect_prin
 // the cut-out is exactly `depth` deep over exactly that area.
 TEST(IfmImprint, CubeCutOutHasTheDepthAndExtentGiven) {
   Case u = setup(test::scenario("cube"), "ifm");
-  const double cell = u.s.fingers.ifm.cell_m;
+  const double cell = test::ifm_cell_m(u.s);
   const GeneratedFingers g = generate_fingers(
       u.method, u.s, u.object, {{"depth", 2}, {"clearance", 0}, {"funnel_width", 0}, {"smoothing", 0}});
   expect_printable(g, "cube");
@@ -239,7 +239,7 @@ TEST(IfmImprint, CubeCutOutHasTheDepthAndExtentGiven) {
 TEST(IfmImprint, ObjectAtTheImprintPoseSitsInTheCutOutWithoutIntersecting) {
   for (const char* name : {"cube", "bracket", "heatshield"}) {
     Case u = setup(test::scenario(name), "ifm");
-    const double depth = 1.0e-3, clearance = 0.3e-3, cell = u.s.fingers.ifm.cell_m;
+    const double depth = 1.0e-3, clearance = 0.3e-3, cell = test::ifm_cell_m(u.s);
     const GeneratedFingers g = generate_fingers(u.method, u.s, u.object, {{"depth", 1.0}, {"clearance", 0.3}});
     const ImprintPose pose = imprint_pose(u.s, u.object, base_fingers(u.s), depth, cell);
     for (Side side : {Side::Left, Side::Right}) {
@@ -315,7 +315,7 @@ TEST(PfoIfm, BracketAndHeatshieldAtStartAndEitherPartsBoundsArePrintable) {
   for (const char* name : {"bracket", "heatshield"}) {
     Case u = setup(test::scenario(name), "pfo-ifm");
     std::set<std::string> body;
-    for (const ParamSpec& p : u.s.fingers.pfo->params) body.insert(p.name);
+    for (const ParamSpec& p : setup(test::scenario(name), "pfo").method.params) body.insert(p.name);
     for (int which = 0; which < 5; ++which) {
       const bool upper = which % 2 == 0, of_body = which <= 2;
       ParamValues v;
@@ -347,7 +347,7 @@ TEST(PfoIfm, CombinedFingersAreTheImprintCutIntoThePfoBody) {
   for (const char* name : {"bracket", "heatshield"}) {
     Case co = setup(test::scenario(name), "pfo-ifm");
     Case pfo = setup(test::scenario(name), "pfo");
-    const double depth = 1.0e-3, clearance = 0.3e-3, funnel = 1.0e-3, cell = co.s.fingers.ifm.cell_m;
+    const double depth = 1.0e-3, clearance = 0.3e-3, funnel = 1.0e-3, cell = test::ifm_cell_m(co.s);
     const GeneratedFingers g =
         generate_fingers(co.method, co.s, co.object, {{"depth", 1.0}, {"clearance", 0.3}, {"funnel_width", 1.0}});
     const GeneratedFingers body = generate_fingers(pfo.method, pfo.s, pfo.object, {});
@@ -414,8 +414,8 @@ TEST(PfoIfm, ParametersAreTheBodysAndTheImprintsWithTheScenariosBoundsAndFixes) 
                                               "funnel_angle", "funnel_width", "smoothing", "cut_left", "cut_right"}));
   EXPECT_EQ(u.method.params[5].max, 2.0);  // the scenario's bound on the imprint depth
 
-  u.s.fingers.pfo->params[0] = {"diameter", "mm", 8, 8, 8, true};                // the body held
-  u.s.fingers.ifm.params.push_back({"funnel_width", "mm", 0, 0, 0, true});      // no funnel, held
+  test::set_section(u.s, "pfo.parameters.diameter_mm", "{start: 8, fixed: true}");  // the body held
+  test::set_section(u.s, "ifm.parameters.funnel_width_mm", "{start: 0, fixed: true}");  // no funnel, held
   const FingerMethod held = load_finger_method(Registry::global(), u.s, "pfo-ifm");
   EXPECT_TRUE(held.params[0].fixed);
   EXPECT_TRUE(held.params[8].fixed);
@@ -426,13 +426,56 @@ TEST(PfoIfm, ParametersAreTheBodysAndTheImprintsWithTheScenariosBoundsAndFixes) 
   EXPECT_THROW(generate_fingers(held, u.s, u.object, {{"diameter", 10}}), InvalidDesign);
   EXPECT_THROW(generate_fingers(held, u.s, u.object, {{"funnel_width", 1}}), InvalidDesign);
 
-  u.s.fingers.pfo->params.push_back({"depth", "mm", 1, 0, 2, false});
+  test::set_section(u.s, "pfo.parameters.depth_mm", "{start: 1, min: 0, max: 2}");
   try {
     load_finger_method(Registry::global(), u.s, "pfo-ifm");
     FAIL() << "a parameter name in both parts was accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("'depth' is also a parameter of the imprint"), std::string::npos) << e.what();
   }
-  u.s.fingers.pfo.reset();
+  u.s.fingers.sections.erase("pfo");
   EXPECT_THROW(load_finger_method(Registry::global(), u.s, "pfo-ifm"), InputError);
+}
+
+// Core reads no plugin's section: every key under `fingers` that is not core's goes to the
+// fingers plugin of that name or alias, which checks it at load with the file, line and column.
+// The bracket scenario edited one line at a time (its file kept, so relative paths resolve).
+TEST(PluginSections, AreCheckedByTheirPluginWithFileLineAndColumn) {
+  const std::filesystem::path file = test::scenario("bracket");
+  const std::string text = read_file(file);
+  auto error_of = [&](const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    std::string edited = text;
+    edited.replace(at, from.size(), to);
+    try {
+      check_finger_sections(parse_scenario(edited, file), Registry::global());
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  const std::string f = file.string() + ":";
+  EXPECT_EQ(error_of("    script: pfo.scad\n", "    script: pfo.scad\n    timeout: 5\n"),
+            f + "28:14: fingers.pfo.timeout: unknown key; expected one of: parameters, script, timeout_s");
+  EXPECT_EQ(error_of("    script: pfo.scad\n", "    script: pfo.stl\n"),
+            f + "27:13: fingers.pfo.script: 'pfo.stl' has extension '.stl'; one of .scad was expected");
+  EXPECT_EQ(error_of("diameter_mm: {start: 10, min: 6, max: 14}", "diameter_mm: {start: 10, min: 16, max: 14}"),
+            f + "29:37: fingers.pfo.parameters.diameter_mm.min: min is greater than max");
+  EXPECT_EQ(error_of("    cell_mm: 0.5", "    cell_mm: 50"),
+            f + "35:14: fingers.ifm.cell_mm: 50 is out of range; a value in [0.05, 5] was expected");
+  const std::string unknown = error_of("  pfo:\n", "  pfoo:\n");
+  EXPECT_EQ(unknown.rfind(f + "27:5: fingers.pfoo: unknown key; expected one of: base, tcp_depth_mm", 0), 0u) << unknown;
+  EXPECT_NE(unknown.find("pfo-openscad, pfo"), std::string::npos) << unknown;  // the plugins' names and aliases
+  // a section may be written under the plugin's name as well as its alias, not under both
+  EXPECT_EQ(error_of("  pfo:\n", "  pfo-openscad:\n"), "(accepted)");
+  const Scenario by_name = parse_scenario(text.substr(0, text.find("  pfo:\n")) + "  pfo-openscad:\n" +
+                                              text.substr(text.find("  pfo:\n") + 7),
+                                          file);
+  EXPECT_EQ(load_finger_method(Registry::global(), by_name, "pfo").params.size(), 5u);
+  Scenario both = load_scenario(file);
+  both.fingers.sections["pfo-openscad"] = both.fingers.sections.at("pfo");
+  EXPECT_THROW(check_finger_sections(both, Registry::global()), InputError);
+  // and the scenario as written passes
+  EXPECT_NO_THROW(check_finger_sections(load_scenario(file), Registry::global()));
 }

@@ -8,6 +8,7 @@
 #include "fingerforge/sdk/error.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/gripper_preset.hpp"
+#include "fingerforge/finger_design.hpp"
 #include "fingerforge/scenario.hpp"
 #include "fingerforge/units.hpp"
 #include "test_support.hpp"
@@ -81,7 +82,7 @@ TEST(Scenario, PaperScenariosMatchThePaper) {
     EXPECT_DOUBLE_EQ(s.quality.weights.at("V"), 0.01);
     EXPECT_DOUBLE_EQ(s.quality.weights.at("C"), 0);
     EXPECT_DOUBLE_EQ(s.quality.weights.at("R"), 0);
-    ASSERT_TRUE(s.fingers.pfo.has_value());
+    ASSERT_TRUE(s.fingers.sections.count("pfo"));  // read by the pfo-openscad plugin
     EXPECT_TRUE(analyze_topology(m).closed());
     EXPECT_TRUE(analyze_topology(m).consistently_oriented());
   }
@@ -90,7 +91,7 @@ TEST(Scenario, PaperScenariosMatchThePaper) {
 TEST(Scenario, BracketPfoStartValuesAreTable2) {
   const Scenario s = load_scenario(test::scenario("bracket"));
   std::map<std::string, double> start;
-  for (const auto& p : s.fingers.pfo->params) start[p.name] = p.start;
+  for (const auto& p : load_finger_method(Registry::global(), s, "pfo").params) start[p.name] = p.start;
   EXPECT_EQ(start, (std::map<std::string, double>{{"diameter", 10}, {"width", 10}, {"cutwidth", 5}, {"cutdepth", 5}, {"cutangle", 45}}));
   EXPECT_EQ(s.fingers.left.kind, FingerShape::Kind::Round);
   EXPECT_EQ(s.fingers.right.kind, FingerShape::Kind::Block);
@@ -100,7 +101,7 @@ TEST(Scenario, HeatshieldPfoStartValuesAreTable3) {
   const Scenario s = load_scenario(test::scenario("heatshield"));
   std::map<std::string, double> start;
   std::map<std::string, bool> fixed;
-  for (const auto& p : s.fingers.pfo->params) {
+  for (const auto& p : load_finger_method(Registry::global(), s, "pfo").params) {
     start[p.name] = p.start;
     fixed[p.name] = p.fixed;
   }

@@ -13,6 +13,15 @@
 
 namespace ff {
 
+/// Each plugin section of the scenario (fingers.<name>) handed to the fingers plugin of that
+/// name or alias, which validates it (its parameters() reads it): an InputError at the section's
+/// line and column when no plugin has that name, or the plugin's own when the section is wrong.
+void check_finger_sections(const Scenario& s, const Registry& registry);
+
+/// load_scenario, then check_finger_sections with the process's registry: what every command
+/// that reads a scenario calls.
+Scenario load_checked_scenario(const std::filesystem::path& file);
+
 /// Start values for every parameter, replaced by `given` where it names one. A name that is
 /// not declared is an InputError; a value outside [min, max] (or a changed fixed parameter)
 /// is an InvalidDesign, which the optimizer scores as Q = 0.

@@ -19,4 +19,7 @@ inline constexpr const char* kDefaultEngine = "ode";
 Scenario load_scenario(const std::filesystem::path& file);
 Scenario parse_scenario(const std::string& yaml_text, const std::filesystem::path& file);
 
+/// YAML text as a plugin section (sdk/section.hpp), positions counted in that text.
+SectionNode parse_section(const std::string& yaml_text, const std::filesystem::path& file);
+
 }  // namespace ff

@@ -13,7 +13,7 @@ class IfmImprint final : public ff::FingerGenerator {
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::Scenario& s = *req.scenario;
-    const double cell = s.fingers.ifm.cell_m;
+    const double cell = ff::ifm::section(s).cell_m;
     const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(*req.host, s, *req.object, ff::ifm::base_height_field(s.fingers.left, cell),
                                                              ff::ifm::base_height_field(s.fingers.right, cell), req.values);
     ff::FingerPair pair;

@@ -158,6 +158,19 @@ HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols
   return out;
 }
 
+IfmSpec section(const Scenario& s) {
+  IfmSpec ifm;
+  std::string written_as = "ifm";
+  const SectionNode* node = find_section(s, {"ifm", "ifm-imprint"}, &written_as);
+  if (!node) return ifm;  // defaults: the section is optional
+  SectionFields f(*node, "fingers." + written_as, s.file);
+  ifm.cell_m = f.number_in("cell_mm", 0.05, 5, 0.5) * 1e-3;
+  if (f.has("parameters")) ifm.params = read_parameters(f.map("parameters"));
+  else f.node("parameters", false);
+  f.finish();
+  return ifm;
+}
+
 std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
   std::vector<ParamSpec> d{
       {"depth", "mm", 1.0, 0.0, 5.0, false},             // closing past first contact
@@ -168,7 +181,7 @@ std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
       {"cut_left", "", 1.0, 0.0, 1.0, true},             // 1: the left finger gets a cut-out
       {"cut_right", "", 1.0, 0.0, 1.0, true},
   };
-  return apply_overrides(d, s.fingers.ifm.params, s.file.string() + ": fingers.ifm.parameters");
+  return apply_overrides(d, section(s).params, s.file.string() + ": fingers.ifm.parameters");
 }
 
 ImprintedPair imprint_pair(const FingerHost& host, const Scenario& s, const TriMesh& object, const HeightFieldSolid& base_left,

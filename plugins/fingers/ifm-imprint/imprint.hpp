@@ -49,6 +49,14 @@ double first_contact(const ObjectColumns& cols, const HeightFieldSolid& base);
 HeightFieldSolid imprint(const HeightFieldSolid& base, const ObjectColumns& cols, double shift_m, double travel_m,
                          const ImprintParams& p, const std::string& finger_name);
 
+/// The scenario's IFM section (`fingers.ifm:` or `fingers.ifm-imprint:`, optional), read by
+/// the imprinting plugins: the height-field cell and overrides of the imprint's parameters.
+struct IfmSpec {
+  std::vector<ParamSpec> params;  ///< overrides of depth, clearance, funnel, smoothing, cut_left/right
+  double cell_m = 0.0005;         ///< height-field resolution (`cell_mm`, 0.05–5)
+};
+IfmSpec section(const Scenario& s);
+
 /// The parameters of the imprint (depth, clearance, funnel, smoothing, which fingers are cut)
 /// with the scenario's fingers.ifm.parameters applied: what every imprinting generator offers.
 std::vector<ParamSpec> imprint_parameters(const Scenario& s);

@@ -84,7 +84,7 @@ class PfoIfm final : public ff::FingerGenerator {
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::Scenario& s = *req.scenario;
-    const ff::PfoSpec& pfo = ff::pfo::section(s, "pfo-ifm");
+    const ff::pfo::PfoSpec pfo = ff::pfo::section(s, "pfo-ifm");
     std::set<std::string> pfo_names;
     for (const ff::ParamSpec& p : pfo.params) pfo_names.insert(p.name);
     ff::ParamValues body_values, imprint_values;
@@ -92,7 +92,7 @@ class PfoIfm final : public ff::FingerGenerator {
 
     const ff::TriMesh body_left = ff::pfo::render_finger(*req.host, pfo, body_values, ff::Side::Left);
     const ff::TriMesh body_right = ff::pfo::render_finger(*req.host, pfo, body_values, ff::Side::Right);
-    const double cell = s.fingers.ifm.cell_m;
+    const double cell = ff::ifm::section(s).cell_m;
     const HeightFieldSolid field_left = ff::ifm::height_field_of_mesh(*req.host, body_left, cell);
     const HeightFieldSolid field_right = ff::ifm::height_field_of_mesh(*req.host, body_right, cell);
     const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(*req.host, s, *req.object, field_left, field_right, imprint_values);

@@ -17,7 +17,7 @@ class PfoOpenscad final : public ff::FingerGenerator {
   }
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
-    const ff::PfoSpec& pfo = *req.scenario->fingers.pfo;
+    const ff::pfo::PfoSpec pfo = ff::pfo::section(*req.scenario, "pfo-openscad");
     ff::FingerPair pair;
     pair.left = ff::pfo::render_finger(*req.host, pfo, req.values, ff::Side::Left);
     pair.right = ff::pfo::render_finger(*req.host, pfo, req.values, ff::Side::Right);

@@ -3,11 +3,19 @@
 
 namespace ff::pfo {
 
-const PfoSpec& section(const Scenario& s, const std::string& method) {
-  if (!s.fingers.pfo)
+PfoSpec section(const Scenario& s, const std::string& method) {
+  std::string written_as = "pfo";
+  const SectionNode* node = find_section(s, {"pfo", "pfo-openscad"}, &written_as);
+  if (!node)
     throw InputError(s.file.string() + ": fingers.pfo: the " + method +
                      " method needs a fingers.pfo section (the finger script and its parameters)");
-  return *s.fingers.pfo;
+  SectionFields f(*node, "fingers." + written_as, s.file);
+  PfoSpec pfo;
+  pfo.script = f.existing_file("script", {".scad"});
+  pfo.params = read_parameters(f.map("parameters"));
+  pfo.timeout_s = f.number_in("timeout_s", 1, 3600, 120.0);
+  f.finish();
+  return pfo;
 }
 
 TriMesh render_finger(const FingerHost& host, const PfoSpec& pfo, const ParamValues& values, Side side) {

@@ -33,7 +33,9 @@
 
 // 1: the first versioned fingers interface (2026-12-18).
 // 2: EngineSpec::name is empty unless the scenario names an engine (core fills in its default).
-#define FF_SDK_FINGERS_VERSION 2u
+// 3: the plugins' scenario sections (Scenario::fingers.sections, sdk/section.hpp) replace PfoSpec and
+//    IfmSpec, which core no longer reads.
+#define FF_SDK_FINGERS_VERSION 3u
 
 namespace ff {
 
@@ -52,6 +54,48 @@ inline std::string parameter_names(const std::vector<ParamSpec>& specs) {
   std::string out;
   for (const auto& p : specs) out += (out.empty() ? "" : ", ") + p.name + (p.unit.empty() ? "" : " [" + p.unit + "]");
   return out.empty() ? "(none)" : out;
+}
+
+/// Design parameters in a section: `name_mm: {start, min, max, fixed}` (the key's suffix _mm or
+/// _deg is the unit, none for a dimensionless one; min and max default to start, fixed to false).
+inline std::vector<ParamSpec> read_parameters(SectionFields f) {
+  std::vector<ParamSpec> out;
+  for (const std::string& k : f.keys()) {
+    ParamSpec p;
+    const auto us = k.rfind('_');
+    const std::string suffix = us == std::string::npos ? "" : k.substr(us + 1);
+    if (suffix == "mm" || suffix == "deg") {
+      p.name = k.substr(0, us);
+      p.unit = suffix;
+    } else {
+      p.name = k;
+    }
+    SectionFields pf = f.map(k);
+    p.start = pf.number("start");
+    p.fixed = pf.boolean("fixed", false);
+    p.min = pf.number("min", p.start);
+    p.max = pf.number("max", p.start);
+    pf.finish();
+    if (p.min > p.max) pf.fail_key("min", "min is greater than max");
+    if (p.start < p.min || p.start > p.max) pf.fail_key("start", "start lies outside [min, max]");
+    out.push_back(p);
+  }
+  f.finish();
+  return out;
+}
+
+/// The section of the scenario (fingers.<name>) written under any of `names` (a plugin's name
+/// and aliases), or nullptr. Two of them at once is an InputError.
+inline const SectionNode* find_section(const Scenario& s, const std::vector<std::string>& names, std::string* written_as = nullptr) {
+  const SectionNode* found = nullptr;
+  for (const std::string& n : names) {
+    const auto it = s.fingers.sections.find(n);
+    if (it == s.fingers.sections.end()) continue;
+    if (found) throw InputError(s.file.string() + ": fingers." + n + ": the same plugin's section is written twice (also as fingers." + *written_as + ")");
+    found = &it->second;
+    if (written_as) *written_as = n;
+  }
+  return found;
 }
 
 /// Applies scenario overrides (`fingers.<method>.parameters`) to a generator's defaults by

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "fingerforge/sdk/pose.hpp"
+#include "fingerforge/sdk/section.hpp"
 
 namespace ff {
 
@@ -122,25 +123,15 @@ struct GripperSpec {
   std::shared_ptr<const GripperPreset> preset;
 };
 
-struct PfoSpec {
-  std::filesystem::path script;
-  std::vector<ParamSpec> params;
-  double timeout_s = 120;  ///< one openscad render; longer is an error naming the script
-};
-
-struct IfmSpec {
-  std::vector<ParamSpec> params;  ///< depth, clearance, funnel, smoothing, which fingers
-  double cell_m = 0.0005;         ///< height-field resolution
-};
-
 struct FingersSpec {
   FingerShape left, right;
   double tcp_depth_m = 0.01;  ///< distance from the fingertips back to the TCP along the approach axis
   std::string method = "pfo";  ///< "pfo", "ifm" or the name of a fingers plugin
   double min_wall_m = 0.001;   ///< thinnest printable wall; thinner designs are refused
   double wall_check_cell_m = 0.0005;  ///< column spacing of the printability check's wall measurement
-  std::optional<PfoSpec> pfo;
-  IfmSpec ifm;
+  /// fingers.<name>: every other key under `fingers`, a section of the fingers plugin so named
+  /// (or so aliased), as written; core does not read them, the plugin does (sdk/section.hpp).
+  std::map<std::string, SectionNode> sections;
 };
 
 struct ProtocolSpec {
