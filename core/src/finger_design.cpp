@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "fingerforge/finger_host.hpp"
+#include "fingerforge/scenario.hpp"
 #include "fingerforge/sdk/error.hpp"
 #include "fingerforge/sdk/number_text.hpp"
 
@@ -12,15 +13,15 @@ void check_finger_sections(const Scenario& s, const Registry& registry) {
   for (const auto& [name, node] : s.fingers.sections) {
     const PluginInfo* plugin = registry.find(PluginKind::Fingers, name);
     if (!plugin) {
-      std::string known;
+      std::string known, core_keys;
+      for (const char* k : kCoreFingersKeys) core_keys += std::string(k) + ", ";
       for (const PluginInfo& p : registry.plugins())
         if (p.kind == PluginKind::Fingers) {
           known += (known.empty() ? "" : ", ") + p.name;
           for (const std::string& a : p.aliases) known += ", " + a;
         }
       throw InputError(s.file.string() + (node.line > 0 ? ":" + std::to_string(node.line) + ":" + std::to_string(node.column) : "") +
-                       ": fingers." + name + ": unknown key; expected one of: base, tcp_depth_mm, method, min_wall_mm, "
-                       "wall_check_cell_mm, or the section of a fingers plugin: " + (known.empty() ? "(none found)" : known));
+                       ": fingers." + name + ": unknown key; expected one of: " + core_keys + "or the section of a fingers plugin: " + (known.empty() ? "(none found)" : known));
     }
     (void)registry.create<FingerGenerator>(plugin->name)->parameters(s);  // reads and checks its section
   }

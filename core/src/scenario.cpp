@@ -4,7 +4,8 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <set>
+#include <algorithm>
+#include <iterator>
 #include <sstream>
 
 #include "fingerforge/sdk/error.hpp"
@@ -241,9 +242,8 @@ void read_fingers(Fields& f, Scenario& s, const std::filesystem::path&) {
   s.fingers.wall_check_cell_m = f.number_in("wall_check_cell_mm", 0.05, 5, 0.5) * kMmToM;
   // Every other key is a fingers plugin's own section, read by that plugin (finger_design.cpp,
   // check_finger_sections): kept as written, with where it was written.
-  const std::set<std::string> core_keys{"base", "tcp_depth_mm", "method", "min_wall_mm", "wall_check_cell_mm"};
   for (const std::string& key : f.keys())
-    if (!core_keys.count(key)) s.fingers.sections[key] = section_node(f.node(key, false), f.file());
+    if (std::find(std::begin(kCoreFingersKeys), std::end(kCoreFingersKeys), key) == std::end(kCoreFingersKeys)) s.fingers.sections[key] = section_node(f.node(key, false), f.file());
   f.finish();
 }
 

@@ -14,6 +14,9 @@ namespace ff {
 /// place core names an engine.
 inline constexpr const char* kDefaultEngine = "ode";
 
+/// The keys under `fingers` that core reads; every other key there is a fingers plugin's section.
+inline constexpr const char* kCoreFingersKeys[] = {"base", "tcp_depth_mm", "method", "min_wall_mm", "wall_check_cell_mm"};
+
 /// Parses and validates a scenario file. Throws InputError("file:line:col: field: what was
 /// expected") for unknown keys, missing required keys, wrong types and out-of-range values.
 Scenario load_scenario(const std::filesystem::path& file);
