@@ -357,7 +357,7 @@ std::shared_ptr<const ContactModel> make_field_contact_model(std::vector<Contact
   return std::make_shared<FieldContactModel>(std::move(bodies), ground_plane, ground_z_m, points_per_pair);
 }
 
-std::shared_ptr<const ContactModel> contact_model_for(const WorldDesc& desc, const std::vector<std::shared_ptr<const SolidField>>& fields,
+std::shared_ptr<const ContactModel> contact_model_for(const ModelDesc& desc, const std::vector<std::shared_ptr<const SolidField>>& fields,
                                                       bool ground_plane, double ground_z_m, int points_per_pair) {
   std::vector<ContactBody> bodies;
   for (std::size_t i = 0; i < desc.bodies.size(); ++i)

@@ -128,11 +128,11 @@ class GraspRun {
     X_WT_start_.translation() -= approach_W_ * P_.approach_distance_m;
   }
 
-  // 1. The world built with the gripper placed, fingers open: anything of the gripper inside the
+  // 1. The world started with the gripper placed, fingers open: anything of the gripper inside the
   // object or fixture? Decided by the same fields that make the contacts, identical for every engine.
-  template <class Build>
-  std::optional<Ending> place(Build build) {
-    w_ = build(X_WO0_, X_WT_start_);
+  template <class Start>
+  std::optional<Ending> place(Start start) {
+    w_ = &start(X_WO0_, X_WT_start_);
     // The placed world as the trajectory's first frame (no step yet, so no contacts): a grasp
     // refused right here still shows where the gripper was.
     if (sink_) record_frame(false);
@@ -342,7 +342,7 @@ class GraspRun {
   Vec3 approach_W_ = Vec3::Zero();
   Pose X_WT_start_ = Pose::Identity();
   Vec3 p_OQ_ = Vec3::Zero();  ///< the object's point at the TCP when the hand came to rest
-  std::unique_ptr<World> w_;
+  World* w_ = nullptr;  // the simulator's, for this grasp
   double t_ = 0;
   Phase phase_ = Phase::Place;
   GraspRecord rec_;
@@ -380,32 +380,43 @@ GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* o
 }
 
 GraspSimulator::GraspSimulator(const Engine& engine, std::shared_ptr<const GraspModel> model,
-                               std::map<std::string, std::string> settings)
-    : engine_(engine), model_(std::move(model)), settings_(std::move(settings)) {}
+                               std::map<std::string, std::string> settings, WorldReuse reuse)
+    : engine_(engine), model_(std::move(model)), settings_(std::move(settings)), reuse_(reuse) {}
 
-WorldDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const {
+std::vector<Pose> GraspSimulator::body_poses(const Pose& X_WO, const std::optional<Pose>& X_WT) const {
+  const GraspModel& m = *model_;
+  std::vector<Pose> X_WB{m.scenario.fixture.X_WF, X_WO};
+  if (X_WT) {
+    X_WB.push_back(*X_WT * m.X_TG);
+    X_WB.push_back(*X_WT * m.X_TFl_open);
+    X_WB.push_back(*X_WT * m.X_TFr_open);
+  }
+  return X_WB;
+}
+
+ModelDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const {
   const GraspModel& m = *model_;
   const Scenario& s = m.scenario;
-  WorldDesc d;
+  const std::vector<Pose> X_WB = body_poses(X_WO, X_WT);
+  ModelDesc d;
   d.time_step_s = s.protocol.time_step_s;
   d.gravity_W = Vec3(0, 0, -units::kGravity_m_s2);
   d.material = {s.material.mu_finger_object, s.material.mu_object_fixture, s.material.mu_other, s.material.restitution};
   d.settings = settings_;
-  d.bodies.push_back(static_body("fixture", BodyRole::Fixture, s.fixture.X_WF));
+  d.bodies.push_back(static_body("fixture", BodyRole::Fixture, X_WB[kFixture]));
   BodyDesc obj;
   obj.name = "object";
   obj.role = BodyRole::Object;
   obj.mass_kg = s.object.mass_kg;
   obj.p_BBcm = m.object_mass.p_com;
   obj.I_Bcm = m.object_mass.I_com;
-  obj.X_WB = X_WO;
+  obj.X_WB = X_WB[kObject];
   d.bodies.push_back(obj);
   std::vector<ContactBody> geometry{{m.fixture_field, BodyRole::Fixture, false}, {m.object_field, BodyRole::Object, true}};
   if (X_WT) {
-    BodyDesc base = static_body("gripper-base", BodyRole::GripperBase, *X_WT * m.X_TG);
-    d.bodies.push_back(base);
-    d.bodies.push_back(finger_body("finger-left", BodyRole::FingerLeft, m.fingers.left, s.gripper.finger_mass_kg, *X_WT * m.X_TFl_open));
-    d.bodies.push_back(finger_body("finger-right", BodyRole::FingerRight, m.fingers.right, s.gripper.finger_mass_kg, *X_WT * m.X_TFr_open));
+    d.bodies.push_back(static_body("gripper-base", BodyRole::GripperBase, X_WB[kBase]));
+    d.bodies.push_back(finger_body("finger-left", BodyRole::FingerLeft, m.fingers.left, s.gripper.finger_mass_kg, X_WB[kLeft]));
+    d.bodies.push_back(finger_body("finger-right", BodyRole::FingerRight, m.fingers.right, s.gripper.finger_mass_kg, X_WB[kRight]));
     geometry.push_back({m.base_field, BodyRole::GripperBase, true});
     geometry.push_back({m.left_field, BodyRole::FingerLeft, true});
     geometry.push_back({m.right_field, BodyRole::FingerRight, true});
@@ -420,15 +431,27 @@ WorldDesc GraspSimulator::world_desc(const Pose& X_WO, const std::optional<Pose>
   return d;
 }
 
-Pose GraspSimulator::settled_object_pose() const {
-  std::call_once(settle_once_, [this] {
+void GraspSimulator::compile_engine_models() const {
+  std::call_once(compile_once_, [this] {
     const Scenario& s = model_->scenario;
-    std::unique_ptr<World> w;
     try {
-      w = engine_.build(world_desc(s.object.X_WO, std::nullopt));
+      settle_model_ = engine_.compile(world_desc(s.object.X_WO, std::nullopt));
+      // The grasp model with the TCP at the world origin: its finger poses on the base are then
+      // X_TG⁻¹·X_TF exactly as the gripper defines them, whatever grasp a world is reset to.
+      grasp_worlds_ = std::make_unique<WorldPool>(engine_.compile(world_desc(s.object.X_WO, Pose::Identity())));
     } catch (const std::invalid_argument& e) {
       throw InputError(s.file.string() + ": engine." + std::string(e.what()));
     }
+  });
+}
+
+std::size_t GraspSimulator::grasp_worlds_made() const { return grasp_worlds_ ? grasp_worlds_->worlds_made() : 0; }
+
+Pose GraspSimulator::settled_object_pose() const {
+  std::call_once(settle_once_, [this] {
+    const Scenario& s = model_->scenario;
+    compile_engine_models();
+    const std::unique_ptr<World> w = settle_model_->make_world();
     const long n = std::lround(s.protocol.settle_s / s.protocol.time_step_s);
     for (long i = 0; i < n; ++i) w->step();
     const BodyState st = w->body_state(kObject);
@@ -512,13 +535,12 @@ std::uint64_t GraspSimulator::batch_fingerprint(const std::vector<Pose>& grasps)
 
 GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const {
   GraspRun run(*model_, X_OT, settled_object_pose(), sink);
+  std::optional<WorldPool::Lease> world;
   try {
-    std::optional<Ending> end = run.place([&](const Pose& X_WO, const Pose& X_WT) {
-      try {
-        return engine_.build(world_desc(X_WO, X_WT));
-      } catch (const std::invalid_argument& e) {
-        throw InputError(model_->scenario.file.string() + ": engine." + std::string(e.what()));
-      }
+    std::optional<Ending> end = run.place([&](const Pose& X_WO, const Pose& X_WT) -> World& {
+      world.emplace(grasp_worlds_->take());
+      (*world)->reset(body_poses(X_WO, X_WT));
+      return **world;
     });
     if (!end) {
       run.approach();
@@ -528,12 +550,18 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       run.lift();
       end = run.hold_and_classify(expected, nominal_once_done_);
     }
+    if (reuse_ == WorldReuse::FreshPerGrasp) world->discard();
     return run.finish(*end);
   } catch (const Failure& f) {
+    // The protocol's checks stopped the grasp between steps: a collision or a drop leaves an
+    // ordinary state, which reset() starts over; an exploded one (NaN, a time-out) is not kept.
+    const bool exploded = f.reason.rfind(reason::kSimulation, 0) == 0;
+    if (world && (exploded || reuse_ == WorldReuse::FreshPerGrasp)) world->discard();
     return run.finish({Outcome::Failure, f.reason});
   } catch (const InputError&) {
     throw;  // a bad setting is the user's error, not the grasp's
   } catch (const std::exception& e) {
+    if (world) world->discard();  // the engine may have stopped half-way through a step
     return run.finish({Outcome::Failure, std::string(reason::kSimulation) + ": engine error: " + e.what()});
   }
 }

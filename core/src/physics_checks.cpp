@@ -21,8 +21,8 @@ std::shared_ptr<const SolidField> slab_field() {
 
 // A slab tilted by theta about y with its top face through the origin, and the cube on it
 // (or, without the slab, the cube alone in free fall).
-WorldDesc scene(double theta, bool slab, const std::map<std::string, std::string>& settings) {
-  WorldDesc d;
+ModelDesc scene(double theta, bool slab, const std::map<std::string, std::string>& settings) {
+  ModelDesc d;
   d.time_step_s = kDt;
   d.gravity_W = Vec3(0, 0, -kG);
   d.material = {kMu, kMu, kMu, 0};
@@ -50,7 +50,7 @@ struct Run {
   Vec3 displacement_half;  // half way
   double max_depth = 0;
 };
-Run run(const Engine& e, const WorldDesc& d, double seconds) {
+Run run(const Engine& e, const ModelDesc& d, double seconds) {
   auto w = e.build(d);
   const Vec3 p0 = w->body_state(1).X_WB.translation();
   Run r;

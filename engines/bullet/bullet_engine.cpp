@@ -116,11 +116,25 @@ Pose ffpose(const btTransform& T) {
   return X;
 }
 
+// The compiled description: settings parsed once; every world of it shares this.
+class BulletModel final : public Model, public std::enable_shared_from_this<BulletModel> {
+ public:
+  explicit BulletModel(const ModelDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "bullet")) {}
+  const ModelDesc& desc() const override { return desc_; }
+  std::unique_ptr<World> make_world() const override;
+  const Settings& settings() const { return set_; }
+
+ private:
+  ModelDesc desc_;
+  Settings set_;
+};
+
 class BulletWorld final : public World {
  public:
-  explicit BulletWorld(const WorldDesc& d)
-      : desc_(d), set_(parse_settings(settings_table(), d.settings, "bullet")), dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &solver_, &config_) {
-    world_.setGravity(bt(d.gravity_W));
+  explicit BulletWorld(std::shared_ptr<const BulletModel> model)
+      : model_(std::move(model)), desc_(model_->desc()), set_(model_->settings()), dispatcher_(&config_),
+        world_(&dispatcher_, &broadphase_, &solver_, &config_) {
+    world_.setGravity(bt(desc_.gravity_W));
     btContactSolverInfo& info = world_.getSolverInfo();
     info.m_numIterations = set_.solver_iterations;
     info.m_erp = set_.erp;
@@ -130,24 +144,43 @@ class BulletWorld final : public World {
     // friction directions fixed per contact point (see inject_contacts), with warm starting
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS | SOLVER_ENABLE_FRICTION_DIRECTION_CACHING | SOLVER_USE_WARMSTARTING;
     info.m_warmstartingFactor = set_.warmstarting_factor;
-    info.m_timeStep = d.time_step_s;
+    info.m_timeStep = desc_.time_step_s;
     // One solver group for the whole world: Bullet's islands come from its own broad phase,
     // which pairs nothing here, so split islands would separate bodies that core found touching.
     world_.getSimulationIslandManager()->setSplitIslands(false);
     world_.setInternalTickCallback(&BulletWorld::pre_tick, this, true);
-    if (d.contact_model) query_ = d.contact_model->make_query();
+    bodies_.resize(desc_.bodies.size(), nullptr);
+    X_BC_.resize(desc_.bodies.size(), Pose::Identity());
+    X_WB_.resize(desc_.bodies.size(), Pose::Identity());
+    std::vector<Pose> X_WB0;
+    for (const BodyDesc& bd : desc_.bodies) X_WB0.push_back(bd.X_WB);
+    reset(X_WB0);
+  }
+  ~BulletWorld() override { clear(); }
+
+  // What a world carries from one grasp to the next is Bullet's world with its solver,
+  // dispatcher, broad phase and their pools, and this object's buffers. The rigid bodies and
+  // sliders are made again (a body carries more state than its pose and velocity: interpolation
+  // transforms, accumulated forces, a slider its motor's impulses), in the order a new world
+  // makes them, so Bullet's arrays of bodies, constraints and manifolds have a new world's order.
+  void reset(const std::vector<Pose>& X_WB) override {
+    if (X_WB.size() != desc_.bodies.size())
+      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    clear();
+    solver_.reset();
+    X_W0_ = X_WB;
     // the ground (body −1 of core's contacts): a static body without a shape of its own
     ground_ = add_rigid(-1, &empty_, 0, btVector3(0, 0, 0), btTransform::getIdentity(), false);
-    bodies_.resize(d.bodies.size(), nullptr);
-    X_BC_.resize(d.bodies.size(), Pose::Identity());
-    X_WB_.resize(d.bodies.size(), Pose::Identity());
-    for (std::size_t i = 0; i < d.bodies.size(); ++i) add_body(static_cast<int>(i), d.bodies[i]);
-    if (d.base >= 0) add_gripper();
-  }
-  ~BulletWorld() override {
-    release_manifolds();
-    for (auto& c : constraints_) world_.removeConstraint(c.get());
-    for (auto& b : rigid_) world_.removeRigidBody(b.get());
+    for (std::size_t i = 0; i < desc_.bodies.size(); ++i) add_body(static_cast<int>(i), desc_.bodies[i], X_WB[i]);
+    if (desc_.base >= 0) add_gripper();
+    v_base_ = w_base_ = Vec3::Zero();
+    motor_speed_ = motor_force_ = 0;
+    last_q_[0] = last_q_[1] = 0;
+    contacts_.clear();
+    slipping_.clear();
+    anchors_.clear();
+    query_.reset();
+    if (desc_.contact_model) query_ = desc_.contact_model->make_query();
   }
 
   void set_base_velocity(const Vec3& v, const Vec3& w) override {
@@ -162,7 +195,7 @@ class BulletWorld final : public World {
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
       const Vec3 axis = side == 0 ? axis_W_ : Vec3(-axis_W_);
-      Pose X = desc_.bodies[id].X_WB;
+      Pose X = X_W0_[id];
       X.translation() += axis * q;
       set_body_pose(id, X);
     }
@@ -199,7 +232,7 @@ class BulletWorld final : public World {
     BodyState s;
     const btRigidBody* b = bodies_[id];
     if (!b) {
-      s.X_WB = desc_.bodies[id].X_WB;
+      s.X_WB = X_W0_[id];
       return s;
     }
     const bool kinematic = b->isKinematicObject();
@@ -233,7 +266,19 @@ class BulletWorld final : public World {
     return raw;
   }
 
-  void add_body(int id, const BodyDesc& bd) {
+  // Removes every body and constraint (a world without them).
+  void clear() {
+    release_manifolds();
+    for (auto& c : constraints_) world_.removeConstraint(c.get());
+    for (auto& b : rigid_) world_.removeRigidBody(b.get());
+    constraints_.clear();
+    rigid_.clear();
+    motion_.clear();
+    slider_[0] = slider_[1] = nullptr;
+    ground_ = nullptr;
+  }
+
+  void add_body(int id, const BodyDesc& bd, const Pose& X_WB) {
     // Bullet's body frame is the principal frame at the centre of mass: X_BC maps it into ours.
     Pose X_BC = Pose::Identity();
     Vec3 principal = Vec3::Zero();
@@ -247,11 +292,11 @@ class BulletWorld final : public World {
     }
     X_BC_[id] = X_BC;
     const bool kinematic = bd.role == BodyRole::GripperBase;
-    bodies_[id] = add_rigid(id, &empty_, bd.dynamic ? bd.mass_kg : 0.0, bt(principal), bt(bd.X_WB * X_BC), kinematic);
+    bodies_[id] = add_rigid(id, &empty_, bd.dynamic ? bd.mass_kg : 0.0, bt(principal), bt(X_WB * X_BC), kinematic);
   }
 
   void add_gripper() {
-    const Pose& X_WG = desc_.bodies[desc_.base].X_WB;
+    const Pose& X_WG = X_W0_[desc_.base];
     axis_W_ = X_WG.linear() * desc_.closing_axis_B.normalized();
     btRigidBody* base = bodies_[desc_.base];
     for (int side = 0; side < 2; ++side) {
@@ -265,9 +310,9 @@ class BulletWorld final : public World {
       R.col(2) = x.cross(R.col(1));
       Pose X_WS = Pose::Identity();
       X_WS.linear() = R;
-      X_WS.translation() = (desc_.bodies[id].X_WB * X_BC_[id]).translation();
+      X_WS.translation() = (X_W0_[id] * X_BC_[id]).translation();
       const btTransform inBase = bt(ffpose(base->getWorldTransform()).inverse() * X_WS);
-      const btTransform inFinger = bt((desc_.bodies[id].X_WB * X_BC_[id]).inverse() * X_WS);
+      const btTransform inFinger = bt((X_W0_[id] * X_BC_[id]).inverse() * X_WS);
       auto s = std::make_unique<btSliderConstraint>(*base, *finger, inBase, inFinger, true);
       s->setLowerLinLimit(0.0);
       s->setUpperLinLimit(desc_.travel_m);
@@ -477,8 +522,10 @@ class BulletWorld final : public World {
     });
   }
 
-  WorldDesc desc_;
-  Settings set_;
+  std::shared_ptr<const BulletModel> model_;
+  const ModelDesc& desc_;
+  const Settings& set_;
+  std::vector<Pose> X_W0_;  // the poses of the last reset (the static bodies' until the next)
   btDefaultCollisionConfiguration config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
@@ -514,8 +561,10 @@ class BulletEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as injected Bullet manifolds (sequential impulses)"; }
-  std::unique_ptr<World> build(const WorldDesc& d) const override { return std::make_unique<BulletWorld>(d); }
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<BulletModel>(d); }
 };
+
+std::unique_ptr<World> BulletModel::make_world() const { return std::make_unique<BulletWorld>(shared_from_this()); }
 
 const char* const kCaps[] = {"core-contacts", "double-precision", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 

@@ -88,9 +88,23 @@ Mat3 from_ode(const dReal* R) {
   return M;
 }
 
+// The compiled description: settings parsed once; every world of it shares this.
+class OdeModel final : public Model, public std::enable_shared_from_this<OdeModel> {
+ public:
+  explicit OdeModel(const ModelDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "ode")) {}
+  const ModelDesc& desc() const override { return desc_; }
+  std::unique_ptr<World> make_world() const override;
+  const Settings& settings() const { return set_; }
+
+ private:
+  ModelDesc desc_;
+  Settings set_;
+};
+
 class OdeWorld final : public World {
  public:
-  OdeWorld(const WorldDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "ode")) {
+  explicit OdeWorld(std::shared_ptr<const OdeModel> model)
+      : model_(std::move(model)), desc_(model_->desc()), set_(model_->settings()) {
     ensure_ode_thread();
     world_ = dWorldCreate();
     // Each world gets its own (single-threaded) stepping implementation: ODE's default one is
@@ -98,23 +112,49 @@ class OdeWorld final : public World {
     threading_ = dThreadingAllocateSelfThreadedImplementation();
     dWorldSetStepThreadingImplementation(world_, dThreadingImplementationGetFunctions(threading_), threading_);
     contact_group_ = dJointGroupCreate(0);
-    dWorldSetGravity(world_, d.gravity_W.x(), d.gravity_W.y(), d.gravity_W.z());
+    dWorldSetGravity(world_, desc_.gravity_W.x(), desc_.gravity_W.y(), desc_.gravity_W.z());
     dWorldSetERP(world_, set_.erp);
     dWorldSetCFM(world_, set_.cfm);
     dWorldSetContactSurfaceLayer(world_, set_.surface_layer_m);
     dWorldSetAutoDisableFlag(world_, 0);
-    if (d.contact_model) query_ = d.contact_model->make_query();
-    bodies_.resize(d.bodies.size(), nullptr);
-    com_.resize(d.bodies.size(), Vec3::Zero());
-    X_WB_.resize(d.bodies.size(), Pose::Identity());
-    for (std::size_t i = 0; i < d.bodies.size(); ++i) add_body(static_cast<int>(i), d.bodies[i]);
-    if (d.base >= 0) add_gripper();
+    bodies_.resize(desc_.bodies.size(), nullptr);
+    com_.resize(desc_.bodies.size(), Vec3::Zero());
+    X_WB_.resize(desc_.bodies.size(), Pose::Identity());
+    for (std::size_t i = 0; i < desc_.bodies.size(); ++i) add_body(static_cast<int>(i), desc_.bodies[i]);
+    std::vector<Pose> X_WB0;
+    for (const BodyDesc& b : desc_.bodies) X_WB0.push_back(b.X_WB);
+    reset(X_WB0);
   }
   ~OdeWorld() override {
     dJointGroupDestroy(contact_group_);
     dWorldSetStepThreadingImplementation(world_, nullptr, nullptr);
     dWorldDestroy(world_);
     dThreadingFreeImplementation(threading_);
+  }
+
+  // What a world carries from one grasp to the next is ODE's world (its settings, its step
+  // memory), the bodies (mass; their state is set here in full) and this object's buffers. The
+  // sliders are made again because ODE fixes a slider's reference offset from the bodies' poses
+  // when it is made; the contact query is made again because it tracks contacts.
+  void reset(const std::vector<Pose>& X_WB) override {
+    if (X_WB.size() != desc_.bodies.size())
+      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    dJointGroupEmpty(contact_group_);
+    for (dJointID& j : slider_)
+      if (j) dJointDestroy(j), j = nullptr;
+    X_W0_ = X_WB;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (!bodies_[i]) continue;
+      set_body_pose(static_cast<int>(i), X_WB[i]);
+      dBodySetForce(bodies_[i], 0, 0, 0);
+      dBodySetTorque(bodies_[i], 0, 0, 0);
+    }
+    if (desc_.base >= 0) add_gripper();
+    motor_speed_ = motor_force_ = 0;
+    contacts_.clear();
+    last_.clear();
+    query_.reset();
+    if (desc_.contact_model) query_ = desc_.contact_model->make_query();
   }
 
   void set_base_velocity(const Vec3& v, const Vec3& w) override {
@@ -132,7 +172,7 @@ class OdeWorld final : public World {
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
       const Vec3 axis = side == 0 ? axis_W_ : Vec3(-axis_W_);
-      Pose X = desc_.bodies[id].X_WB;
+      Pose X = X_W0_[id];
       X.translation() += axis * q;
       set_body_pose(id, X);
     }
@@ -188,7 +228,7 @@ class OdeWorld final : public World {
     BodyState s;
     dBodyID b = bodies_[id];
     if (!b) {
-      s.X_WB = desc_.bodies[id].X_WB;
+      s.X_WB = X_W0_[id];
       return s;
     }
     const dReal* p = dBodyGetPosition(b);
@@ -226,7 +266,7 @@ class OdeWorld final : public World {
   }
 
   void add_gripper() {
-    const Pose& X_WG = desc_.bodies[desc_.base].X_WB;
+    const Pose& X_WG = X_W0_[desc_.base];
     axis_W_ = X_WG.linear() * desc_.closing_axis_B.normalized();
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
@@ -414,8 +454,10 @@ class OdeWorld final : public World {
     }
   }
 
-  WorldDesc desc_;
-  Settings set_;
+  std::shared_ptr<const OdeModel> model_;
+  const ModelDesc& desc_;
+  const Settings& set_;
+  std::vector<Pose> X_W0_;  // the poses of the last reset (the static bodies' until the next)
   dWorldID world_;
   dThreadingImplementationID threading_;
   std::unique_ptr<ContactQuery> query_;
@@ -447,11 +489,10 @@ class OdeEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as ODE contact joints (dWorldStep)"; }
-  std::unique_ptr<World> build(const WorldDesc& d) const override {
-    parse_settings(settings_table(), d.settings, "ode");  // throws std::invalid_argument naming a bad setting
-    return std::make_unique<OdeWorld>(d);
-  }
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<OdeModel>(d); }
 };
+
+std::unique_ptr<World> OdeModel::make_world() const { return std::make_unique<OdeWorld>(shared_from_this()); }
 
 const char* const kCaps[] = {"core-contacts", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 

@@ -131,13 +131,29 @@ class ContactForces : public SimTK::Force::Custom::Implementation {
   const SimbodyWorld* world_;
 };
 
+// The compiled description: settings parsed once; every world of it shares this.
+class SimbodyModel final : public ff::Model, public std::enable_shared_from_this<SimbodyModel> {
+ public:
+  explicit SimbodyModel(const ff::ModelDesc& d) : desc_(d), set_(parse(d.settings)) {}
+  const ff::ModelDesc& desc() const override { return desc_; }
+  std::unique_ptr<ff::World> make_world() const override;
+  const Settings& settings() const { return set_; }
+
+ private:
+  ff::ModelDesc desc_;
+  Settings set_;
+};
+
+// A world's multibody system is its own (its force elements call back into the world); the
+// topology (which bodies, the fingers' sliders on the base) is the model description's.
 class SimbodyWorld final : public ff::World {
  public:
-  SimbodyWorld(const ff::WorldDesc& d) : desc_(d), set_(parse(d.settings)), matter_(system_), forces_(system_) {
+  explicit SimbodyWorld(std::shared_ptr<const SimbodyModel> model)
+      : model_(std::move(model)), desc_(model_->desc()), set_(model_->settings()), matter_(system_), forces_(system_) {
+    const ff::ModelDesc& d = desc_;
     system_.setUpDirection(SimTK::ZAxis);
     SimTK::Force::UniformGravity(forces_, matter_, to_simtk(d.gravity_W));
     dissipation_ = (1 - std::clamp(d.material.restitution, 0.0, 1.0)) / set_.impact_speed;
-    if (d.contact_model) query_ = d.contact_model->make_query();
     mobods_.resize(d.bodies.size());
     for (std::size_t i = 0; i < d.bodies.size(); ++i) {
       const ff::BodyDesc& bd = d.bodies[i];
@@ -156,16 +172,36 @@ class SimbodyWorld final : public ff::World {
     }
     if (d.base >= 0) add_fingers();
     if (d.base >= 0) drive_ = SimTK::Force::Custom(forces_, new FingerDrive(this));
-    if (query_) contact_force_ = SimTK::Force::Custom(forces_, new ContactForces(this));
+    if (d.contact_model) contact_force_ = SimTK::Force::Custom(forces_, new ContactForces(this));
     X_WB_.resize(d.bodies.size(), Pose::Identity());
 
     system_.realizeTopology();
-    state_ = system_.getDefaultState();
-    for (std::size_t i = 0; i < d.bodies.size(); ++i) {
+    default_state_ = system_.getDefaultState();
+    std::vector<Pose> X_WB0;
+    for (const ff::BodyDesc& bd : d.bodies) X_WB0.push_back(bd.X_WB);
+    reset(X_WB0);
+  }
+
+  // What a world carries from one grasp to the next is its multibody system (bodies, sliders,
+  // force elements, realized topology) and this object's buffers; the state starts again from
+  // the system's default state and the integrator is made again (it keeps step-size history).
+  // The fingers' entries of X_WB are not read: a finger sits on its slider at q = 0 (open).
+  void reset(const std::vector<Pose>& X_WB) override {
+    if (X_WB.size() != desc_.bodies.size())
+      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    X_W0_ = X_WB;
+    state_ = default_state_;
+    for (std::size_t i = 0; i < desc_.bodies.size(); ++i) {
       const int id = static_cast<int>(i);
-      if (id == d.finger_left || id == d.finger_right || mobods_[i] == SimTK::GroundIndex) continue;
-      mobod(id).setQToFitTransform(state_, to_simtk(d.bodies[i].X_WB));
+      if (id == desc_.finger_left || id == desc_.finger_right || mobods_[i] == SimTK::GroundIndex) continue;
+      mobod(id).setQToFitTransform(state_, to_simtk(X_WB[i]));
     }
+    base_v_ = base_w_ = ff::Vec3::Zero();
+    motor_speed_ = motor_force_ = 0;
+    contacts_.clear();
+    anchors_.clear();
+    query_.reset();
+    if (desc_.contact_model) query_ = desc_.contact_model->make_query();
     make_integrator();
     restart();
   }
@@ -226,7 +262,7 @@ class SimbodyWorld final : public ff::World {
   ff::BodyState body_state(int id) const override {
     ff::BodyState st;
     if (mobods_[id] == SimTK::GroundIndex) {
-      st.X_WB = desc_.bodies[id].X_WB;
+      st.X_WB = X_W0_[id];
       return st;
     }
     const SimTK::State& s = integ_->getState();
@@ -312,7 +348,7 @@ class SimbodyWorld final : public ff::World {
     V_WB_.resize(desc_.bodies.size());
     for (std::size_t i = 0; i < desc_.bodies.size(); ++i) {
       if (mobods_[i] == SimTK::GroundIndex) {
-        X_WB_[i] = desc_.bodies[i].X_WB;
+        X_WB_[i] = X_W0_[i];
         V_WB_[i] = SimTK::SpatialVec(SimTK::Vec3(0), SimTK::Vec3(0));
         continue;
       }
@@ -457,8 +493,10 @@ class SimbodyWorld final : public ff::World {
     }
   }
 
-  ff::WorldDesc desc_;
-  Settings set_;
+  std::shared_ptr<const SimbodyModel> model_;
+  const ff::ModelDesc& desc_;
+  const Settings& set_;
+  std::vector<Pose> X_W0_;  // the poses of the last reset (the static bodies' until the next)
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
@@ -466,7 +504,7 @@ class SimbodyWorld final : public ff::World {
   SimTK::Motion::Steady base_motion_;
   std::vector<SimTK::MobilizedBodyIndex> mobods_;
   SimTK::MobilizedBodyIndex slider_[2];
-  SimTK::State state_;
+  SimTK::State default_state_, state_;
   std::unique_ptr<SimTK::Integrator> integ_;
   ff::Vec3 base_v_ = ff::Vec3::Zero(), base_w_ = ff::Vec3::Zero();
   double motor_speed_ = 0, motor_force_ = 0;
@@ -503,15 +541,16 @@ class SimbodyEngine final : public ff::Engine {
     return parse(settings).transition_velocity;  // used by the regularized branch only; Simbody sticks (stick spring)
   }
   std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, Coulomb friction with a stick spring)"; }
-  std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override {
-    parse(d.settings);  // throws std::invalid_argument naming a bad setting
-    try {
-      return std::make_unique<SimbodyWorld>(d);
-    } catch (const SimTK::Exception::Base& e) {
-      throw std::runtime_error(std::string("simbody: ") + e.what());
-    }
-  }
+  std::shared_ptr<const ff::Model> compile(const ff::ModelDesc& d) const override { return std::make_shared<SimbodyModel>(d); }
 };
+
+std::unique_ptr<ff::World> SimbodyModel::make_world() const {
+  try {
+    return std::make_unique<SimbodyWorld>(shared_from_this());
+  } catch (const SimTK::Exception::Base& e) {
+    throw std::runtime_error(std::string("simbody: ") + e.what());
+  }
+}
 
 const char* const kCaps[] = {"core-contacts", "compliant-contact", "stiction", "kinematic-base", "coupled-fingers",
                              "contact-forces", nullptr};

@@ -7,7 +7,8 @@
 //   fingerforge-bench ifm      IFM generation time against object mesh size (1k … 100k triangles)
 //   fingerforge-bench perturbed per engine, perturbed bracket and heatshield grasps with IFM fingers
 //   fingerforge-bench overhead  the whole protocol against the engine stepping the same world alone
-//   fingerforge-bench build     building a grasp's engine world against the grasp itself
+//   fingerforge-bench build     building a grasp's engine world, and resetting a kept one, against the grasp
+//   fingerforge-bench reuse     a batch on worlds reset grasp after grasp against worlds built per grasp
 //   fingerforge-bench parallel  a 200-grasp batch on 2 threads against 1
 //   fingerforge-bench meshsize  time per grasp against the object's triangle count
 //   fingerforge-bench bare      the speed target's ratio: a perturbed bracket IFM grasp on ODE
@@ -29,6 +30,7 @@
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/sdk/number_text.hpp"
+#include "fingerforge/record_io.hpp"
 #include "fingerforge/registry.hpp"
 
 using namespace ff;
@@ -167,32 +169,40 @@ struct Command {
   int body = -1;
   Pose X = Pose::Identity();
 };
+// One grasp as its world saw it: the model it came from, the poses it was reset to, and every
+// command the protocol gave it.
 struct Recording {
-  WorldDesc desc;
+  ModelDesc desc;
+  std::vector<Pose> X_WB;
   std::vector<Command> commands;
 };
 
 class RecordingWorld final : public World {
  public:
-  RecordingWorld(std::unique_ptr<World> w, Recording& r) : w_(std::move(w)), r_(r) {}
+  RecordingWorld(std::unique_ptr<World> w, const ModelDesc& d, std::deque<Recording>& out) : w_(std::move(w)), d_(d), out_(out) {}
+  void reset(const std::vector<Pose>& X_WB) override {
+    out_.push_back({d_, X_WB, {}});
+    r_ = &out_.back();
+    w_->reset(X_WB);
+  }
   void set_base_velocity(const Vec3& v, const Vec3& w) override {
-    r_.commands.push_back({Command::BaseVelocity, v, w});
+    record({Command::BaseVelocity, v, w});
     w_->set_base_velocity(v, w);
   }
   void set_finger_motor(double speed, double force) override {
-    r_.commands.push_back({Command::FingerMotor, Vec3::Zero(), Vec3::Zero(), speed, force});
+    record({Command::FingerMotor, Vec3::Zero(), Vec3::Zero(), speed, force});
     w_->set_finger_motor(speed, force);
   }
   void set_finger_position(double q) override {
-    r_.commands.push_back({Command::FingerPosition, Vec3::Zero(), Vec3::Zero(), q});
+    record({Command::FingerPosition, Vec3::Zero(), Vec3::Zero(), q});
     w_->set_finger_position(q);
   }
   void set_body_pose(int body, const Pose& X) override {
-    r_.commands.push_back({Command::BodyPose, Vec3::Zero(), Vec3::Zero(), 0, 0, body, X});
+    record({Command::BodyPose, Vec3::Zero(), Vec3::Zero(), 0, 0, body, X});
     w_->set_body_pose(body, X);
   }
   void step() override {
-    r_.commands.push_back({Command::Step});
+    record({Command::Step});
     w_->step();
   }
   BodyState body_state(int body) const override { return w_->body_state(body); }
@@ -200,8 +210,31 @@ class RecordingWorld final : public World {
   const std::vector<Contact>& contacts() const override { return w_->contacts(); }
 
  private:
+  // a world used without a reset (the settling world) records from where it was made
+  void record(const Command& c) {
+    if (!r_) {
+      std::vector<Pose> X_WB;
+      for (const BodyDesc& b : d_.bodies) X_WB.push_back(b.X_WB);
+      out_.push_back({d_, X_WB, {}});
+      r_ = &out_.back();
+    }
+    r_->commands.push_back(c);
+  }
   std::unique_ptr<World> w_;
-  Recording& r_;
+  const ModelDesc& d_;
+  std::deque<Recording>& out_;
+  Recording* r_ = nullptr;
+};
+
+class RecordingModel final : public Model {
+ public:
+  RecordingModel(std::shared_ptr<const Model> m, std::deque<Recording>& out) : m_(std::move(m)), out_(out) {}
+  const ModelDesc& desc() const override { return m_->desc(); }
+  std::unique_ptr<World> make_world() const override { return std::make_unique<RecordingWorld>(m_->make_world(), m_->desc(), out_); }
+
+ private:
+  std::shared_ptr<const Model> m_;
+  std::deque<Recording>& out_;
 };
 
 class RecordingEngine final : public Engine {
@@ -209,28 +242,36 @@ class RecordingEngine final : public Engine {
   explicit RecordingEngine(const Engine& e) : e_(e) {}
   std::map<std::string, std::string> default_settings() const override { return e_.default_settings(); }
   std::string contact_handling() const override { return e_.contact_handling(); }
-  std::unique_ptr<World> build(const WorldDesc& d) const override {
-    recordings.push_back({d, {}});
-    return std::make_unique<RecordingWorld>(e_.build(d), recordings.back());
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override {
+    return std::make_shared<RecordingModel>(e_.compile(d), recordings);
   }
-  mutable std::deque<Recording> recordings;  // stable addresses for the worlds' references
+  mutable std::deque<Recording> recordings;  // stable addresses for the worlds' pointers
 
  private:
   const Engine& e_;
 };
 
+// A recorded grasp on a world built for it, as every grasp was before worlds were reset
+// (issue 18 item 3): compiled from its description, made, reset to its poses.
+std::unique_ptr<World> built_world(const Engine& engine, const Recording& r) {
+  std::unique_ptr<World> w = engine.build(r.desc);
+  w->reset(r.X_WB);
+  return w;
+}
+
+void replay(World& w, const Recording& r) {
+  for (const Command& c : r.commands) switch (c.kind) {
+      case Command::BaseVelocity: w.set_base_velocity(c.v, c.w); break;
+      case Command::FingerMotor: w.set_finger_motor(c.a, c.b); break;
+      case Command::FingerPosition: w.set_finger_position(c.a); break;
+      case Command::BodyPose: w.set_body_pose(c.body, c.X); break;
+      case Command::Step: w.step(); break;
+    }
+}
+
 double replay_ms(const Engine& engine, const std::deque<Recording>& recordings) {
   const auto t0 = Clock::now();
-  for (const Recording& r : recordings) {
-    auto w = engine.build(r.desc);
-    for (const Command& c : r.commands) switch (c.kind) {
-        case Command::BaseVelocity: w->set_base_velocity(c.v, c.w); break;
-        case Command::FingerMotor: w->set_finger_motor(c.a, c.b); break;
-        case Command::FingerPosition: w->set_finger_position(c.a); break;
-        case Command::BodyPose: w->set_body_pose(c.body, c.X); break;
-        case Command::Step: w->step(); break;
-      }
-  }
+  for (const Recording& r : recordings) replay(*built_world(engine, r), r);
   return ms_since(t0);
 }
 
@@ -252,14 +293,15 @@ void for_each_recorded_setup(Body body) {
   }
 }
 
-// What building an engine world costs against the grasp it is built for (issue 18 item 3: is a
-// compiled model with a world reset worth it?). Per engine, the bracket and cube grasps' worlds
-// (the descriptions the protocol built, recorded) built again 20 times each, against the grasp.
+// What getting a grasp's world costs against the grasp (issue 18 item 3): per engine, the worlds
+// of the cube's and the bracket's nominal grasp (recorded) built again 20 times each — compiled,
+// made and reset, as every grasp did before — against a kept world of the same model reset to
+// the same poses, as a grasp does now; and the grasp itself.
 int bench_build(int repeats) {
-  std::printf("%-10s %-6s %12s %12s %10s\n", "scenario", "engine", "grasp_ms", "build_ms", "build/grasp");
+  std::printf("%-10s %-7s %12s %12s %12s %12s\n", "scenario", "engine", "grasp_ms", "build_ms", "reset_ms", "build/grasp");
   for_each_recorded_setup([&](const char* name, const std::string& e, const Engine& engine, const RecordingEngine& recorder,
                               const GraspSimulator& sim, const Scenario& s) {
-    std::vector<double> grasp, build;
+    std::vector<double> grasp, build, reset;
     for (int i = 0; i < repeats; ++i) {
       recorder.recordings.clear();
       const auto t0 = Clock::now();
@@ -267,12 +309,60 @@ int bench_build(int repeats) {
       grasp.push_back(ms_since(t0));
       const auto t1 = Clock::now();
       for (int k = 0; k < 20; ++k)
-        for (const Recording& r : recorder.recordings) engine.build(r.desc);
+        for (const Recording& r : recorder.recordings) built_world(engine, r);
       build.push_back(ms_since(t1) / 20);
+      std::vector<std::unique_ptr<World>> kept;
+      for (const Recording& r : recorder.recordings) kept.push_back(built_world(engine, r));
+      const auto t2 = Clock::now();
+      for (int k = 0; k < 20; ++k)
+        for (std::size_t j = 0; j < kept.size(); ++j) kept[j]->reset(recorder.recordings[j].X_WB);
+      reset.push_back(ms_since(t2) / 20);
     }
-    std::printf("%-10s %-6s %12.2f %12.3f %10.4f\n", name, e.c_str(), median(grasp), median(build),
+    std::printf("%-10s %-7s %12.2f %12.4f %12.4f %12.5f\n", name, e.c_str(), median(grasp), median(build), median(reset),
                 median(build) / median(grasp));
   });
+  return 0;
+}
+
+// Worlds reset grasp after grasp against a world built per grasp (issue 18 item 3), side by side
+// in one process, alternating: 20 perturbed bracket grasps with IFM fingers on 2 threads per
+// batch, `repeats` batches each way; the records must be the same (timings aside).
+int bench_reuse(int repeats) {
+  std::printf("%-10s %-7s %14s %14s %8s %10s %12s\n", "scenario", "engine", "fresh_ms", "reused_ms", "ratio", "records", "worlds_made");
+  Scenario s = load_scenario(scenario_file("bracket"));
+  const TriMesh object = load_solid(s.object.mesh, "object");
+  s.quality.evaluation.grasps = 20;
+  std::vector<Pose> grasps;
+  for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed)) grasps.push_back(g.X_OT);
+  auto without_timing = [](std::vector<GraspRecord> rs) {
+    std::string out;
+    for (GraspRecord& r : rs) {
+      r.wall_ms = 0;
+      out += record_to_json_line(r);
+    }
+    return out;
+  };
+  for (const std::string& e : bench_engines()) {
+    const auto engine = Registry::global().create<Engine>(e);
+    const FingerPair fingers = generate_fingers(load_finger_method(Registry::global(), s, "ifm"), s, object, {}).pair;
+    const auto model = std::make_shared<const GraspModel>(compile_model(s, fingers, &object));
+    const GraspSimulator fresh(*engine, model, {}, WorldReuse::FreshPerGrasp), reused(*engine, model, {}, WorldReuse::Pooled);
+    fresh.nominal_record();
+    reused.nominal_record();
+    std::vector<double> t_fresh, t_reused;
+    bool same = true;
+    for (int i = 0; i < repeats; ++i) {
+      auto t0 = Clock::now();
+      const std::string a = without_timing(fresh.run_batch(grasps, 2));
+      t_fresh.push_back(ms_since(t0));
+      t0 = Clock::now();
+      const std::string b = without_timing(reused.run_batch(grasps, 2));
+      t_reused.push_back(ms_since(t0));
+      same = same && a == b;
+    }
+    std::printf("%-10s %-7s %14.1f %14.1f %8.3f %10s %5zu / %-5zu\n", "bracket", e.c_str(), median(t_fresh), median(t_reused),
+                median(t_reused) / median(t_fresh), same ? "same" : "DIFFER", reused.grasp_worlds_made(), fresh.grasp_worlds_made());
+  }
   return 0;
 }
 
@@ -429,6 +519,8 @@ int main(int argc, char** argv) {
     if (what == "overhead" || what == "all") bench_overhead(repeats);
     if (what == "all") std::printf("\n");
     if (what == "build" || what == "all") bench_build(repeats);
+    if (what == "all") std::printf("\n");
+    if (what == "reuse" || what == "all") bench_reuse(repeats);
     if (what == "all") std::printf("\n");
     if (what == "parallel" || what == "all") bench_parallel(200);
     if (what == "all") std::printf("\n");

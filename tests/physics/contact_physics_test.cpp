@@ -107,7 +107,7 @@ TEST_P(ContactPhysics, ImprintAtRestReturnsThePressingForce) {
   const TriMesh finger = scad_solid(dir, "imprint",
                                     "difference() { translate([-15,-15,-20]) cube([15,30,40]);"
                                     " rotate([0,0,0]) translate([0,0,-25]) cylinder(r=8, h=50, $fn=180); }");
-  WorldDesc d;
+  ModelDesc d;
   d.time_step_s = 0.001;
   d.gravity_W = Vec3(-50, 0, 0);  // presses the peg along −x into the groove
   d.material = {0.4, 0.4, 0.4, 0};

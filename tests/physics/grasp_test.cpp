@@ -6,6 +6,7 @@
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/mesh_io.hpp"
+#include "fingerforge/record_io.hpp"
 #include "fingerforge/registry.hpp"
 #include "fingerforge/scad.hpp"
 #include "engine_test.hpp"
@@ -121,6 +122,46 @@ TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
     held += one[i].held();
   }
   EXPECT_GT(2 * held, spec.grasps);  // ±3 mm, ±8° on a 30 mm cube: most grasps hold
+}
+
+// Worlds reset grasp after grasp (WorldReuse::Pooled, the default) give exactly the records of a
+// world made for each grasp (sdk/engine.hpp, World::reset): whole records, timings aside, of a
+// batch on 2 threads, and of the same batch in reverse order on 1 thread, so that each world has
+// run other grasps before — held ones and a miss beside the object.
+TEST_P(EngineGrasp, WorldsResetForTheNextGraspGiveTheRecordsOfNewWorlds) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  const auto model = std::make_shared<const GraspModel>(compile_model(s, base_fingers(s)));
+  const GraspSimulator fresh(*engine_, model, s.engine.settings, WorldReuse::FreshPerGrasp);
+  const GraspSimulator pooled(*engine_, model, s.engine.settings, WorldReuse::Pooled);
+  PerturbationSpec spec = s.quality.evaluation;
+  spec.grasps = engine_has("compliant-contact") ? 3 : 10;
+  std::vector<Pose> grasps;
+  for (const auto& g : perturbed_grasps(s.X_OT_nominal, spec, 7)) grasps.push_back(g.X_OT);
+  grasps.insert(grasps.begin() + 1, s.X_OT_nominal * offset_pose(Vec3(0, 0.06, 0), Vec3::Zero()));  // beside: a miss
+  auto lines = [](std::vector<GraspRecord> records) {
+    std::vector<std::string> out;
+    for (GraspRecord& r : records) {
+      r.wall_ms = 0;
+      out.push_back(record_to_json_line(r));
+    }
+    return out;
+  };
+  const std::vector<GraspRecord> fresh_records = fresh.run_batch(grasps, 2);
+  const std::vector<std::string> want = lines(fresh_records);
+  EXPECT_EQ(fresh.grasp_worlds_made(), grasps.size() + 1) << "a world per grasp and the nominal one";
+  EXPECT_EQ(lines(pooled.run_batch(grasps, 2)), want);
+  std::vector<Pose> reversed(grasps.rbegin(), grasps.rend());
+  std::vector<std::string> back = lines(pooled.run_batch(reversed, 1));
+  std::reverse(back.begin(), back.end());
+  EXPECT_EQ(back, want);
+  EXPECT_LE(pooled.grasp_worlds_made(), 2u) << "each of the 2 threads should have reused one world";
+  int held = 0, missed = 0;
+  for (const GraspRecord& r : fresh_records) {
+    held += r.held();
+    missed += r.reason_class() == reason::kMissed;
+  }
+  EXPECT_GE(held, 2);
+  EXPECT_EQ(missed, 1);
 }
 
 TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {

@@ -37,8 +37,8 @@ BodyDesc cube_body(double side, double mass, const Pose& X_WB) {
 
 // A long slab whose top face passes through the world origin, tilted by theta about y, and a
 // 30 mm, 50 g cube resting on it.
-WorldDesc incline(double theta, double mu) {
-  WorldDesc d;
+ModelDesc incline(double theta, double mu) {
+  ModelDesc d;
   d.time_step_s = 0.001;
   d.material = {mu, mu, mu, 0};
   const Mat3 R = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
@@ -64,7 +64,7 @@ WorldDesc incline(double theta, double mu) {
 
 // Displacements of the cube along the slope (downhill positive) at each of `times_s`, on the
 // incline world d (tilted by theta).
-std::vector<double> slide_at(const Engine& e, const WorldDesc& d, double theta, std::vector<double> times_s) {
+std::vector<double> slide_at(const Engine& e, const ModelDesc& d, double theta, std::vector<double> times_s) {
   auto w = e.build(d);
   const Vec3 p0 = w->body_state(1).X_WB.translation();
   const Vec3 downhill = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix() * Vec3(1, 0, 0);
@@ -78,7 +78,7 @@ std::vector<double> slide_at(const Engine& e, const WorldDesc& d, double theta, 
 }
 std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vector<double> times_s,
                              std::map<std::string, std::string> settings = {}) {
-  WorldDesc d = incline(theta, mu);
+  ModelDesc d = incline(theta, mu);
   d.settings = std::move(settings);
   return slide_at(e, d, theta, std::move(times_s));
 }
@@ -135,7 +135,7 @@ TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
   // Three different pair coefficients; only object–fixture acts on the block. (Simbody combines
   // per-surface values, so this checks the engine's per-role solve as much as the table.)
   const double mu = 0.4, theta = std::atan(mu) + 3 * std::numbers::pi / 180, t = 1.0;
-  WorldDesc d = incline(theta, mu);
+  ModelDesc d = incline(theta, mu);
   d.material = {0.8, mu, 0.6, 0};
   const double s = slide_at(*engine_, d, theta, {t})[0];
   const double a_expected = g * (std::sin(theta) - mu * std::cos(theta));
@@ -143,7 +143,7 @@ TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
 }
 
 TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
-  WorldDesc d;
+  ModelDesc d;
   d.time_step_s = 0.001;
   BodyDesc none;
   none.name = "fixture";
@@ -162,7 +162,7 @@ TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
 }
 
 TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
-  WorldDesc d = incline(0, 0.4);
+  ModelDesc d = incline(0, 0.4);
   d.settings["no_such_setting"] = "1";
   try {
     engine_->build(d);
@@ -180,7 +180,7 @@ TEST_P(EnginePhysics, UnknownSettingRefusedWithKnownOnes) {
 TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
   const double theta = std::atan(0.4) + 3 * std::numbers::pi / 180;
   auto trajectory = [&](const std::map<std::string, std::string>& settings) {
-    WorldDesc d = incline(theta, 0.4);
+    ModelDesc d = incline(theta, 0.4);
     d.settings = settings;
     auto w = engine_->build(d);
     std::vector<double> out;
@@ -201,7 +201,7 @@ TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
   // and a setting out of its declared range is refused naming the key and the range
   for (const auto& [key, value] : defaults) {
     if (parse_number(value)) {
-      WorldDesc d = incline(0, 0.4);
+      ModelDesc d = incline(0, 0.4);
       d.settings[key] = "1e30";
       try {
         engine_->build(d);
@@ -211,6 +211,92 @@ TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
       }
     }
   }
+}
+
+// A world started over with reset() steps exactly as a world just made (sdk/engine.hpp), whatever
+// it simulated before: otherwise a grasp's numbers would depend on which grasps its thread ran
+// first, and a batch's on the thread count. A gripper pinches a 30 mm cube on a slab and lifts
+// it (contacts, friction, the drive, the kinematic base all carry state); the trajectory — every
+// body's pose and velocity, the finger positions, every contact with its force — is compared bit
+// for bit: a world's first run, its run after a different grasp, and a second world's run.
+TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
+  const Pose X_WG = make_pose(Vec3(0, 0, 0.07), Vec3::Zero());
+  auto gripper_at = [&](const Pose& X_WT, const Pose& X_WO) {
+    const Pose X_GL = make_pose(Vec3(-0.024, 0, -0.05), Vec3::Zero()), X_GR = make_pose(Vec3(0.024, 0, -0.05), Vec3::Zero());
+    return std::vector<Pose>{Pose::Identity(), X_WO, X_WT * X_WG, X_WT * X_WG * X_GL, X_WT * X_WG * X_GR};
+  };
+  const Pose X_WO = make_pose(Vec3(0, 0, 0.015), Vec3::Zero());
+  // off-centre by 1.5 mm, so that one finger touches first and the rack works
+  const std::vector<Pose> A = gripper_at(make_pose(Vec3(0.0015, 0, 0), Vec3::Zero()), X_WO);
+  // the other grasp: the gripper off-centre and turned, the cube where it was; it is not lifted,
+  // so it ends with the cube on the slab at A's pose, touching where A starts touching
+  const std::vector<Pose> B = gripper_at(make_pose(Vec3(0.003, -0.002, 0), Vec3(0, 0, 0.15)), X_WO);
+
+  ModelDesc d;
+  d.time_step_s = 0.001;
+  BodyDesc slab;
+  slab.name = "fixture";
+  slab.role = BodyRole::Fixture;
+  slab.dynamic = false;
+  d.bodies.push_back(slab);
+  d.bodies.push_back(cube_body(0.03, 0.05, X_WO));
+  BodyDesc base;
+  base.name = "gripper-base";
+  base.role = BodyRole::GripperBase;
+  base.dynamic = false;
+  d.bodies.push_back(base);
+  for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
+    BodyDesc f;
+    f.name = to_string(role);
+    f.role = role;
+    f.mass_kg = 0.05;
+    f.I_Bcm = Mat3::Identity() * 1e-5;
+    d.bodies.push_back(f);
+  }
+  for (std::size_t i = 0; i < A.size(); ++i) d.bodies[i].X_WB = A[i];
+  d.base = 2;
+  d.finger_left = 3;
+  d.finger_right = 4;
+  d.closing_axis_B = Vec3::UnitX();
+  d.travel_m = 0.01;
+  const auto finger = box_field(Vec3(0.005, 0.01, 0.02));
+  d.contact_model = contact_model_for(d, {box_field(Vec3(0.05, 0.05, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())),
+                                          box_field(Vec3::Constant(0.015)), nullptr, finger, finger});
+  const std::shared_ptr<const Model> model = engine_->compile(d);
+
+  // close for 0.15 s at 50 mm/s with 10 N, then lift at 50 mm/s for 0.15 s (or stay)
+  auto run = [&](World& w, const std::vector<Pose>& X_WB, bool lift = true) {
+    w.reset(X_WB);
+    std::vector<double> out;
+    auto put = [&](const auto& m) { out.insert(out.end(), m.data(), m.data() + m.size()); };
+    w.set_finger_motor(0.05, 10);
+    for (int i = 0; i < 300; ++i) {
+      if (i == 150 && lift) w.set_base_velocity(Vec3(0, 0, 0.05), Vec3::Zero());
+      w.step();
+      for (int b = 0; b < 5; ++b) {
+        const BodyState st = w.body_state(b);
+        put(st.X_WB.matrix());
+        put(st.v_WB);
+        put(st.w_WB);
+      }
+      out.push_back(w.finger_position(0));
+      out.push_back(w.finger_position(1));
+      for (const Contact& c : w.contacts()) {
+        put(c.p_W);
+        put(c.f_a_W);
+      }
+    }
+    return out;
+  };
+  const std::unique_ptr<World> w1 = model->make_world(), w2 = model->make_world();
+  const std::vector<double> first = run(*w1, A);
+  const std::vector<double> other = run(*w1, B, false);
+  const std::vector<double> again = run(*w1, A);
+  const std::vector<double> fresh = run(*w2, A);
+  EXPECT_GT(w1->body_state(1).X_WB.translation().z(), 0.015 + 0.003) << "the pinch should lift the cube";
+  EXPECT_NE(first, other);
+  EXPECT_TRUE(first == again) << "a world reset after another grasp steps differently from its first run";
+  EXPECT_TRUE(first == fresh) << "a reset world steps differently from a new world of the same model";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);

@@ -14,8 +14,15 @@ namespace {
 
 class FaultWorld final : public ff::World {
  public:
-  explicit FaultWorld(const ff::WorldDesc& d) : d_(d) {
+  explicit FaultWorld(const ff::ModelDesc& d) : d_(d) {
     for (const auto& b : d.bodies) X_.push_back(b.X_WB);
+  }
+  void reset(const std::vector<ff::Pose>& X_WB) override {
+    X_ = X_WB;
+    v_ = ff::Vec3::Zero();
+    speed_ = q_ = 0;
+    steps_ = 0;
+    moved_ = false;
   }
   void set_base_velocity(const ff::Vec3& v, const ff::Vec3&) override {
     v_ = v;
@@ -42,7 +49,7 @@ class FaultWorld final : public ff::World {
   const std::vector<ff::Contact>& contacts() const override { return contacts_; }
 
  private:
-  ff::WorldDesc d_;
+  ff::ModelDesc d_;
   std::vector<ff::Pose> X_;
   ff::Vec3 v_ = ff::Vec3::Zero();
   double speed_ = 0, q_ = 0;
@@ -51,11 +58,21 @@ class FaultWorld final : public ff::World {
   std::vector<ff::Contact> contacts_;
 };
 
+class FaultModel final : public ff::Model {
+ public:
+  explicit FaultModel(const ff::ModelDesc& d) : d_(d) {}
+  const ff::ModelDesc& desc() const override { return d_; }
+  std::unique_ptr<ff::World> make_world() const override { return std::make_unique<FaultWorld>(d_); }
+
+ private:
+  ff::ModelDesc d_;
+};
+
 class FaultEngine final : public ff::Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return {}; }
   std::string contact_handling() const override { return "none (fault injection)"; }
-  std::unique_ptr<ff::World> build(const ff::WorldDesc& d) const override { return std::make_unique<FaultWorld>(d); }
+  std::shared_ptr<const ff::Model> compile(const ff::ModelDesc& d) const override { return std::make_shared<FaultModel>(d); }
 };
 
 // The grasp protocol's features (engine_features.hpp): this stand-in does move its base as told

@@ -199,7 +199,7 @@ namespace {
 // The manifold between a solid at X_WS and a slab whose top face is the plane through the
 // origin with normal n = R·z.
 std::vector<ContactPoint> on_plane(const TriMesh& solid, const Pose& X_WS, const Mat3& R) {
-  WorldDesc d;
+  ModelDesc d;
   BodyDesc slab;
   slab.role = BodyRole::Fixture;
   slab.dynamic = false;
@@ -246,8 +246,8 @@ TEST(FieldContacts, SphereAndCylinderOnAPlaneGiveTheAnalyticNormalAndDepth) {
 
 namespace {
 // A static fixture (body 0) and a free object (body 1) at the origin.
-WorldDesc fixture_and_object() {
-  WorldDesc d;
+ModelDesc fixture_and_object() {
+  ModelDesc d;
   BodyDesc slab;
   slab.role = BodyRole::Fixture;
   slab.dynamic = false;
@@ -268,7 +268,7 @@ std::shared_ptr<const SolidField> slab_field() {
 // pressed into a slab wanders in steps of 0.005–0.05 mm and 0.005–0.05° (a held part, and one
 // sliding) and, every 40 steps, jumps 2 mm (the lists must be rebuilt).
 TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
-  const WorldDesc d = fixture_and_object();
+  const ModelDesc d = fixture_and_object();
   const auto model = contact_model_for(
       d, {slab_field(),
           cached_solid_field(make_cylinder_mesh(0.01, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),

@@ -21,7 +21,7 @@ using TouchPattern = std::function<bool(int f, long h, long hold_steps)>;
 
 class ScriptedWorld final : public World {
  public:
-  ScriptedWorld(const WorldDesc& d, TouchPattern touch, long hold_steps) : d_(d), touch_(std::move(touch)), hold_steps_(hold_steps) {
+  ScriptedWorld(const ModelDesc& d, TouchPattern touch, long hold_steps) : d_(d), touch_(std::move(touch)), hold_steps_(hold_steps) {
     for (const BodyDesc& b : d.bodies) X_.push_back(b.X_WB);
     for (std::size_t i = 0; i < d.bodies.size(); ++i)
       if (d.bodies[i].role == BodyRole::Object) object_ = static_cast<int>(i);
@@ -34,6 +34,14 @@ class ScriptedWorld final : public World {
   void set_finger_motor(double speed, double) override { speed_ = speed; }
   void set_finger_position(double q) override { q_ = q; }
   void set_body_pose(int body, const Pose& X) override { X_[body] = X; }
+  void reset(const std::vector<Pose>& X_WB) override {
+    X_ = X_WB;
+    v_ = Vec3::Zero();
+    speed_ = q_ = 0;
+    lifting_ = holding_ = attached_ = false;
+    hold_step_ = 0;
+    contacts_.clear();
+  }
   void step() override {
     contacts_.clear();
     if (d_.base < 0) return;  // settling on the fixture: no gripper, nothing moves
@@ -67,7 +75,7 @@ class ScriptedWorld final : public World {
   const std::vector<Contact>& contacts() const override { return contacts_; }
 
  private:
-  WorldDesc d_;
+  ModelDesc d_;
   TouchPattern touch_;
   long hold_steps_;
   std::vector<Pose> X_;
@@ -80,12 +88,24 @@ class ScriptedWorld final : public World {
   std::vector<Contact> contacts_;
 };
 
+class ScriptedModel final : public Model {
+ public:
+  ScriptedModel(const ModelDesc& d, TouchPattern t, long hold_steps) : d_(d), touch_(std::move(t)), hold_steps_(hold_steps) {}
+  const ModelDesc& desc() const override { return d_; }
+  std::unique_ptr<World> make_world() const override { return std::make_unique<ScriptedWorld>(d_, touch_, hold_steps_); }
+
+ private:
+  ModelDesc d_;
+  TouchPattern touch_;
+  long hold_steps_;
+};
+
 class ScriptedEngine final : public Engine {
  public:
   ScriptedEngine(TouchPattern t, long hold_steps) : touch_(std::move(t)), hold_steps_(hold_steps) {}
   std::map<std::string, std::string> default_settings() const override { return {}; }
   std::string contact_handling() const override { return "scripted (test)"; }
-  std::unique_ptr<World> build(const WorldDesc& d) const override { return std::make_unique<ScriptedWorld>(d, touch_, hold_steps_); }
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<ScriptedModel>(d, touch_, hold_steps_); }
 
  private:
   TouchPattern touch_;

@@ -24,7 +24,7 @@ std::shared_ptr<const ContactModel> make_field_contact_model(std::vector<Contact
 
 /// The contact model of a hand-built world (tests, analytic checks): body i gets fields[i]
 /// (null: it touches nothing), its role and whether it moves from desc.bodies[i].
-std::shared_ptr<const ContactModel> contact_model_for(const WorldDesc& desc, const std::vector<std::shared_ptr<const SolidField>>& fields,
+std::shared_ptr<const ContactModel> contact_model_for(const ModelDesc& desc, const std::vector<std::shared_ptr<const SolidField>>& fields,
                                                       bool ground_plane = false, double ground_z_m = 0, int points_per_pair = 8);
 
 }  // namespace ff

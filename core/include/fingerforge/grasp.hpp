@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "fingerforge/world_pool.hpp"
 #include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/fingers.hpp"
 #include "fingerforge/mesh.hpp"
@@ -78,10 +79,19 @@ struct GraspModel {
 
 GraspModel compile_model(const Scenario& s, FingerPair fingers, const TriMesh* object_mesh = nullptr);
 
+/// How a GraspSimulator gets the world of each grasp. Both give the same numbers (World::reset).
+enum class WorldReuse {
+  Pooled,         ///< each thread reuses one world of the compiled model, reset per grasp (the default)
+  FreshPerGrasp,  ///< a new world of the compiled model per grasp (for tests and the bench)
+};
+
 /// Runs grasps of one model on one engine. Thread-safe: run() may be called concurrently.
+/// The engine compiles two models once (the object settling on its fixture; the whole grasp),
+/// on first use.
 class GraspSimulator {
  public:
-  GraspSimulator(const Engine& engine, std::shared_ptr<const GraspModel> model, std::map<std::string, std::string> settings);
+  GraspSimulator(const Engine& engine, std::shared_ptr<const GraspModel> model, std::map<std::string, std::string> settings,
+                 WorldReuse reuse = WorldReuse::Pooled);
 
   /// Object pose after settling on the fixture (computed on first use, then cached).
   Pose settled_object_pose() const;
@@ -99,15 +109,26 @@ class GraspSimulator {
                                      const std::function<void(std::size_t done)>& progress = {}) const;
 
   const GraspModel& model() const { return *model_; }
+  /// Engine worlds made for grasps so far (with WorldReuse::Pooled at most one per thread that ran
+  /// grasps, unless a grasp's engine threw).
+  std::size_t grasp_worlds_made() const;
 
  private:
   std::uint64_t batch_fingerprint(const std::vector<Pose>& grasps) const;
   GraspRecord simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const;
-  WorldDesc world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
+  ModelDesc world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
+  /// Every body's pose, by id, with the gripper at X_WT (none: the settling world's bodies).
+  std::vector<Pose> body_poses(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
+  /// The engine's two models, compiled on first use (a bad setting throws InputError).
+  void compile_engine_models() const;
 
   const Engine& engine_;
   std::shared_ptr<const GraspModel> model_;
   std::map<std::string, std::string> settings_;
+  WorldReuse reuse_;
+  mutable std::once_flag compile_once_;
+  mutable std::shared_ptr<const Model> settle_model_;
+  mutable std::unique_ptr<WorldPool> grasp_worlds_;
   mutable std::once_flag settle_once_, nominal_once_;
   mutable Pose X_WO_settled_ = Pose::Identity();
   mutable GraspRecord nominal_;

@@ -1,6 +1,8 @@
-// The physics-engine interface (C++17; engine plugins implement it). An engine builds a World
-// from an engine-neutral description — bodies, the gripper's joints and drives, and core's
-// contact model — and steps it; it reports poses, joint positions and the contacts with the
+// The physics-engine interface (C++17; engine plugins implement it). An engine compiles an
+// engine-neutral description — bodies, the gripper's joints and drives, core's contact model and
+// the engine settings — once into a Model (immutable, shared by threads: MuJoCo's mjModel), makes
+// Worlds from it (a world per thread: mjData) and steps them; a world is started over with
+// reset() for the next grasp. It reports poses, joint positions and the contacts with the
 // forces it applied. It has no collision code of its own: every contact comes from core's
 // ContactQuery (contact.hpp), so engines differ only in their dynamics. It never decides
 // whether a grasp succeeded: core's GraspProtocol does that.
@@ -20,7 +22,7 @@
 #include "fingerforge/sdk/plugin.hpp"
 #include "fingerforge/sdk/pose.hpp"
 
-#define FF_SDK_ENGINE_VERSION 1u
+#define FF_SDK_ENGINE_VERSION 2u
 
 namespace ff {
 
@@ -61,7 +63,9 @@ struct ContactMaterial {
   }
 };
 
-struct WorldDesc {
+/// What Engine::compile() compiles. The bodies' poses X_WB are the model's initial poses: those
+/// of a world that make_world() made; reset() gives a world other ones.
+struct ModelDesc {
   std::vector<BodyDesc> bodies;  ///< index = body id in every report
   double time_step_s = 0.001;
   Vec3 gravity_W = Vec3(0, 0, -9.81);
@@ -118,6 +122,24 @@ class World {
   virtual double finger_position(int side) const = 0;
   /// Contacts found in the last step, with forces.
   virtual const std::vector<Contact>& contacts() const = 0;
+  /// Starts the world over for the next grasp (MuJoCo's mj_resetData): every body at X_WB[id]
+  /// (index = body id; the fingers' entries at their open pose on the base's, as the model's
+  /// description has them), at rest; the base still, the finger drive off, no contact history,
+  /// the clock at zero. Afterwards the world steps bit for bit as a world that the same model's
+  /// make_world() just made and reset to the same poses: a grasp's numbers must not depend on
+  /// what its world simulated before, or results would depend on how grasps fall on threads.
+  virtual void reset(const std::vector<Pose>& X_WB) = 0;
+};
+
+/// A compiled description: settings parsed and checked, engine objects that depend only on the
+/// description prepared. Immutable; worlds made from it may step on different threads at once
+/// (one thread per world). A world keeps its model alive.
+class Model {
+ public:
+  virtual ~Model() = default;
+  virtual const ModelDesc& desc() const = 0;
+  /// A world at the description's initial poses.
+  virtual std::unique_ptr<World> make_world() const = 0;
 };
 
 class Engine {
@@ -127,8 +149,10 @@ class Engine {
   virtual std::map<std::string, std::string> default_settings() const = 0;
   /// How this engine turns core's contact points into forces, for reports.
   virtual std::string contact_handling() const = 0;
-  /// Builds a world; throws std::invalid_argument for an unknown or malformed setting.
-  virtual std::unique_ptr<World> build(const WorldDesc& desc) const = 0;
+  /// Compiles a description; throws std::invalid_argument for an unknown or malformed setting.
+  virtual std::shared_ptr<const Model> compile(const ModelDesc& desc) const = 0;
+  /// One world of a description of its own: compile(desc)->make_world().
+  std::unique_ptr<World> build(const ModelDesc& desc) const { return compile(desc)->make_world(); }
   /// For an engine whose friction never sticks (no `stiction` capability): the transition
   /// velocity v_t of its regularized friction with these settings (the engine's defaults where
   /// a key is missing), at which a block below the slip angle creeps at v_t·tanθ/μ; core's
