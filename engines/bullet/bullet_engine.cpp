@@ -116,18 +116,8 @@ Pose ffpose(const btTransform& T) {
   return X;
 }
 
-// The compiled description: settings parsed once; every world of it shares this.
-class BulletModel final : public Model, public std::enable_shared_from_this<BulletModel> {
- public:
-  explicit BulletModel(const ModelDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "bullet")) {}
-  const ModelDesc& desc() const override { return desc_; }
-  std::unique_ptr<World> make_world() const override;
-  const Settings& settings() const { return set_; }
-
- private:
-  ModelDesc desc_;
-  Settings set_;
-};
+class BulletWorld;
+using BulletModel = SettingsModel<Settings, BulletWorld>;  // the settings parsed once, for every world
 
 class BulletWorld final : public World {
  public:
@@ -561,10 +551,10 @@ class BulletEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as injected Bullet manifolds (sequential impulses)"; }
-  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<BulletModel>(d); }
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override {
+    return std::make_shared<BulletModel>(d, settings_table(), "bullet");
+  }
 };
-
-std::unique_ptr<World> BulletModel::make_world() const { return std::make_unique<BulletWorld>(shared_from_this()); }
 
 const char* const kCaps[] = {"core-contacts", "double-precision", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 

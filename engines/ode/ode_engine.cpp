@@ -88,18 +88,8 @@ Mat3 from_ode(const dReal* R) {
   return M;
 }
 
-// The compiled description: settings parsed once; every world of it shares this.
-class OdeModel final : public Model, public std::enable_shared_from_this<OdeModel> {
- public:
-  explicit OdeModel(const ModelDesc& d) : desc_(d), set_(parse_settings(settings_table(), d.settings, "ode")) {}
-  const ModelDesc& desc() const override { return desc_; }
-  std::unique_ptr<World> make_world() const override;
-  const Settings& settings() const { return set_; }
-
- private:
-  ModelDesc desc_;
-  Settings set_;
-};
+class OdeWorld;
+using OdeModel = SettingsModel<Settings, OdeWorld>;  // the settings parsed once, for every world
 
 class OdeWorld final : public World {
  public:
@@ -489,10 +479,8 @@ class OdeEngine final : public Engine {
  public:
   std::map<std::string, std::string> default_settings() const override { return setting_defaults(settings_table()); }
   std::string contact_handling() const override { return "core field contacts as ODE contact joints (dWorldStep)"; }
-  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<OdeModel>(d); }
+  std::shared_ptr<const Model> compile(const ModelDesc& d) const override { return std::make_shared<OdeModel>(d, settings_table(), "ode"); }
 };
-
-std::unique_ptr<World> OdeModel::make_world() const { return std::make_unique<OdeWorld>(shared_from_this()); }
 
 const char* const kCaps[] = {"core-contacts", "stiction", "kinematic-base", "coupled-fingers", "contact-forces", nullptr};
 

@@ -131,25 +131,15 @@ class ContactForces : public SimTK::Force::Custom::Implementation {
   const SimbodyWorld* world_;
 };
 
-// The compiled description: settings parsed once; every world of it shares this.
-class SimbodyModel final : public ff::Model, public std::enable_shared_from_this<SimbodyModel> {
- public:
-  explicit SimbodyModel(const ff::ModelDesc& d) : desc_(d), set_(parse(d.settings)) {}
-  const ff::ModelDesc& desc() const override { return desc_; }
-  std::unique_ptr<ff::World> make_world() const override;
-  const Settings& settings() const { return set_; }
-
- private:
-  ff::ModelDesc desc_;
-  Settings set_;
-};
+class SimbodyWorld;
+using SimbodyModel = ff::SettingsModel<Settings, SimbodyWorld>;  // the settings parsed once, for every world
 
 // A world's multibody system is its own (its force elements call back into the world); the
 // topology (which bodies, the fingers' sliders on the base) is the model description's.
 class SimbodyWorld final : public ff::World {
  public:
   explicit SimbodyWorld(std::shared_ptr<const SimbodyModel> model)
-      : model_(std::move(model)), desc_(model_->desc()), set_(model_->settings()), matter_(system_), forces_(system_) {
+  try : model_(std::move(model)), desc_(model_->desc()), set_(model_->settings()), matter_(system_), forces_(system_) {
     const ff::ModelDesc& d = desc_;
     system_.setUpDirection(SimTK::ZAxis);
     SimTK::Force::UniformGravity(forces_, matter_, to_simtk(d.gravity_W));
@@ -180,6 +170,8 @@ class SimbodyWorld final : public ff::World {
     std::vector<Pose> X_WB0;
     for (const ff::BodyDesc& bd : d.bodies) X_WB0.push_back(bd.X_WB);
     reset(X_WB0);
+  } catch (const SimTK::Exception::Base& e) {
+    throw std::runtime_error(std::string("simbody: ") + e.what());
   }
 
   // What a world carries from one grasp to the next is its multibody system (bodies, sliders,
@@ -541,16 +533,10 @@ class SimbodyEngine final : public ff::Engine {
     return parse(settings).transition_velocity;  // used by the regularized branch only; Simbody sticks (stick spring)
   }
   std::string contact_handling() const override { return "core field contacts as a compliant force (elastic foundation, Hunt-Crossley, Coulomb friction with a stick spring)"; }
-  std::shared_ptr<const ff::Model> compile(const ff::ModelDesc& d) const override { return std::make_shared<SimbodyModel>(d); }
-};
-
-std::unique_ptr<ff::World> SimbodyModel::make_world() const {
-  try {
-    return std::make_unique<SimbodyWorld>(shared_from_this());
-  } catch (const SimTK::Exception::Base& e) {
-    throw std::runtime_error(std::string("simbody: ") + e.what());
+  std::shared_ptr<const ff::Model> compile(const ff::ModelDesc& d) const override {
+    return std::make_shared<SimbodyModel>(d, settings_table(), "simbody");
   }
-}
+};
 
 const char* const kCaps[] = {"core-contacts", "compliant-contact", "stiction", "kinematic-base", "coupled-fingers",
                              "contact-forces", nullptr};

@@ -25,6 +25,15 @@ std::shared_ptr<const SolidField> box_field(const Vec3& half, const Pose& X = Po
   return cached_solid_field(make_box_mesh(half, X), f);
 }
 
+BodyDesc fixture_body(const Pose& X_WB = Pose::Identity()) {
+  BodyDesc b;
+  b.name = "fixture";
+  b.role = BodyRole::Fixture;
+  b.dynamic = false;
+  b.X_WB = X_WB;
+  return b;
+}
+
 BodyDesc cube_body(double side, double mass, const Pose& X_WB) {
   BodyDesc b;
   b.name = "object";
@@ -42,12 +51,9 @@ ModelDesc incline(double theta, double mu) {
   d.time_step_s = 0.001;
   d.material = {mu, mu, mu, 0};
   const Mat3 R = Eigen::AngleAxisd(theta, Vec3::UnitY()).toRotationMatrix();
-  BodyDesc slab;
-  slab.name = "fixture";
-  slab.role = BodyRole::Fixture;
-  slab.dynamic = false;
-  slab.X_WB.linear() = R;
-  d.bodies.push_back(slab);
+  Pose X_WS = Pose::Identity();
+  X_WS.linear() = R;
+  d.bodies.push_back(fixture_body(X_WS));
   Pose X = Pose::Identity();
   X.linear() = R;
   X.translation() = R * Vec3(0.05, 0, 0.015);
@@ -145,11 +151,7 @@ TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
 TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
   ModelDesc d;
   d.time_step_s = 0.001;
-  BodyDesc none;
-  none.name = "fixture";
-  none.role = BodyRole::Fixture;
-  none.dynamic = false;
-  d.bodies.push_back(none);
+  d.bodies.push_back(fixture_body());
   d.bodies.push_back(cube_body(0.03, 0.05, make_pose(Vec3(0, 0, 1), Vec3::Zero())));
   d.contact_model = contact_model_for(d, {nullptr, box_field(Vec3::Constant(0.015))});
   auto w = engine_->build(d);
@@ -234,11 +236,7 @@ TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
 
   ModelDesc d;
   d.time_step_s = 0.001;
-  BodyDesc slab;
-  slab.name = "fixture";
-  slab.role = BodyRole::Fixture;
-  slab.dynamic = false;
-  d.bodies.push_back(slab);
+  d.bodies.push_back(fixture_body());
   d.bodies.push_back(cube_body(0.03, 0.05, X_WO));
   BodyDesc base;
   base.name = "gripper-base";

@@ -10,11 +10,13 @@
 // the scenario file.
 #pragma once
 #include <map>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "fingerforge/sdk/engine.hpp"
 #include "fingerforge/sdk/number_text.hpp"
 
 namespace ff {
@@ -85,5 +87,23 @@ void add_shared_settings(std::vector<SettingSpec<S>>& table) {
   table.push_back({"coupling_damping_n_s_m", "20", 0, 1e3, 1, &S::coupling_damping});
   table.push_back({"contact_tracking_mm", "0.001", 0, 1, 1e-3, &S::contact_tracking_m});  // 0: contacts found every step
 }
+
+/// The compiled model of an engine for which compiling is parsing its settings (all three engines
+/// here: what else a world needs is cheap to make, docs/performance.md): the description and its
+/// parsed settings, shared by every world made of it. WorldT is constructed from
+/// std::shared_ptr<const SettingsModel<S, WorldT>> and keeps it, so the model outlives its worlds.
+template <class S, class WorldT>
+class SettingsModel final : public Model, public std::enable_shared_from_this<SettingsModel<S, WorldT>> {
+ public:
+  SettingsModel(const ModelDesc& d, const std::vector<SettingSpec<S>>& table, const std::string& engine)
+      : desc_(d), settings_(parse_settings(table, d.settings, engine)) {}
+  const ModelDesc& desc() const override { return desc_; }
+  std::unique_ptr<World> make_world() const override { return std::make_unique<WorldT>(this->shared_from_this()); }
+  const S& settings() const { return settings_; }
+
+ private:
+  ModelDesc desc_;
+  S settings_;
+};
 
 }  // namespace ff
