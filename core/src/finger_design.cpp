@@ -13,13 +13,9 @@ void check_finger_sections(const Scenario& s, const Registry& registry) {
   for (const auto& [name, node] : s.fingers.sections) {
     const PluginInfo* plugin = registry.find(PluginKind::Fingers, name);
     if (!plugin) {
-      std::string known, core_keys;
+      std::string core_keys;
       for (const char* k : kCoreFingersKeys) core_keys += std::string(k) + ", ";
-      for (const PluginInfo& p : registry.plugins())
-        if (p.kind == PluginKind::Fingers) {
-          known += (known.empty() ? "" : ", ") + p.name;
-          for (const std::string& a : p.aliases) known += ", " + a;
-        }
+      const std::string known = registry.known_names(PluginKind::Fingers);
       throw InputError(s.file.string() + (node.line > 0 ? ":" + std::to_string(node.line) + ":" + std::to_string(node.column) : "") +
                        ": fingers." + name + ": unknown key; expected one of: " + core_keys + "or the section of a fingers plugin: " + (known.empty() ? "(none found)" : known));
     }

@@ -160,8 +160,7 @@ std::vector<std::string> Registry::names(PluginKind kind) const {
   return out;
 }
 
-const PluginInfo& Registry::require(PluginKind kind, const std::string& name) const {
-  if (const PluginInfo* p = find(kind, name)) return *p;
+std::string Registry::known_names(PluginKind kind) const {
   std::string known;
   for (const auto& p : plugins_) {
     if (p.kind != kind) continue;
@@ -169,6 +168,12 @@ const PluginInfo& Registry::require(PluginKind kind, const std::string& name) co
     for (std::size_t i = 0; i < p.aliases.size(); ++i) known += (i ? ", " : " (also ") + p.aliases[i];
     if (!p.aliases.empty()) known += ")";
   }
+  return known;
+}
+
+const PluginInfo& Registry::require(PluginKind kind, const std::string& name) const {
+  if (const PluginInfo* p = find(kind, name)) return *p;
+  const std::string known = known_names(kind);
   throw InputError(std::string("unknown ") + to_string(kind) + " '" + name + "'; known: " +
                    (known.empty() ? "(none found; see `fingerforge plugins`)" : known));
 }

@@ -129,6 +129,7 @@ class OdeWorld final : public World {
   void reset(const std::vector<Pose>& X_WB) override {
     if (X_WB.size() != desc_.bodies.size())
       throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    ensure_ode_thread();  // a kept world may go on on another thread than the one that made it
     dJointGroupEmpty(contact_group_);
     for (dJointID& j : slider_)
       if (j) dJointDestroy(j), j = nullptr;

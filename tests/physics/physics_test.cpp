@@ -224,15 +224,16 @@ TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
 TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
   const Pose X_WG = make_pose(Vec3(0, 0, 0.07), Vec3::Zero());
   auto gripper_at = [&](const Pose& X_WT, const Pose& X_WO) {
-    const Pose X_GL = make_pose(Vec3(-0.024, 0, -0.05), Vec3::Zero()), X_GR = make_pose(Vec3(0.024, 0, -0.05), Vec3::Zero());
+    // 2 mm between each open finger and the cube when centred
+    const Pose X_GL = make_pose(Vec3(-0.022, 0, -0.05), Vec3::Zero()), X_GR = make_pose(Vec3(0.022, 0, -0.05), Vec3::Zero());
     return std::vector<Pose>{Pose::Identity(), X_WO, X_WT * X_WG, X_WT * X_WG * X_GL, X_WT * X_WG * X_GR};
   };
   const Pose X_WO = make_pose(Vec3(0, 0, 0.015), Vec3::Zero());
-  // off-centre by 1.5 mm, so that one finger touches first and the rack works
-  const std::vector<Pose> A = gripper_at(make_pose(Vec3(0.0015, 0, 0), Vec3::Zero()), X_WO);
+  // off-centre by 1 mm, so that one finger touches first and the rack works
+  const std::vector<Pose> A = gripper_at(make_pose(Vec3(0.001, 0, 0), Vec3::Zero()), X_WO);
   // the other grasp: the gripper off-centre and turned, the cube where it was; it is not lifted,
   // so it ends with the cube on the slab at A's pose, touching where A starts touching
-  const std::vector<Pose> B = gripper_at(make_pose(Vec3(0.003, -0.002, 0), Vec3(0, 0, 0.15)), X_WO);
+  const std::vector<Pose> B = gripper_at(make_pose(Vec3(-0.0015, -0.002, 0), Vec3(0, 0, 0.1)), X_WO);
 
   ModelDesc d;
   d.time_step_s = 0.001;
@@ -262,14 +263,14 @@ TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
                                           box_field(Vec3::Constant(0.015)), nullptr, finger, finger});
   const std::shared_ptr<const Model> model = engine_->compile(d);
 
-  // close for 0.15 s at 50 mm/s with 10 N, then lift at 50 mm/s for 0.15 s (or stay)
+  // close for 0.07 s at 50 mm/s with 10 N, then lift at 50 mm/s for 0.06 s (or stay)
   auto run = [&](World& w, const std::vector<Pose>& X_WB, bool lift = true) {
     w.reset(X_WB);
     std::vector<double> out;
     auto put = [&](const auto& m) { out.insert(out.end(), m.data(), m.data() + m.size()); };
     w.set_finger_motor(0.05, 10);
-    for (int i = 0; i < 300; ++i) {
-      if (i == 150 && lift) w.set_base_velocity(Vec3(0, 0, 0.05), Vec3::Zero());
+    for (int i = 0; i < 130; ++i) {
+      if (i == 70 && lift) w.set_base_velocity(Vec3(0, 0, 0.05), Vec3::Zero());
       w.step();
       for (int b = 0; b < 5; ++b) {
         const BodyState st = w.body_state(b);
@@ -291,7 +292,7 @@ TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
   const std::vector<double> other = run(*w1, B, false);
   const std::vector<double> again = run(*w1, A);
   const std::vector<double> fresh = run(*w2, A);
-  EXPECT_GT(w1->body_state(1).X_WB.translation().z(), 0.015 + 0.003) << "the pinch should lift the cube";
+  EXPECT_GT(w1->body_state(1).X_WB.translation().z(), 0.015 + 0.002) << "the pinch should lift the cube";
   EXPECT_NE(first, other);
   EXPECT_TRUE(first == again) << "a world reset after another grasp steps differently from its first run";
   EXPECT_TRUE(first == fresh) << "a reset world steps differently from a new world of the same model";

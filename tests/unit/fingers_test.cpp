@@ -466,7 +466,7 @@ TEST(PluginSections, AreCheckedByTheirPluginWithFileLineAndColumn) {
             f + "35:14: fingers.ifm.cell_mm: 50 is out of range; a value in [0.05, 5] was expected");
   const std::string unknown = error_of("  pfo:\n", "  pfoo:\n");
   EXPECT_EQ(unknown.rfind(f + "27:5: fingers.pfoo: unknown key; expected one of: base, tcp_depth_mm", 0), 0u) << unknown;
-  EXPECT_NE(unknown.find("pfo-openscad, pfo"), std::string::npos) << unknown;  // the plugins' names and aliases
+  EXPECT_NE(unknown.find("pfo-openscad (also pfo)"), std::string::npos) << unknown;  // the plugins' names and aliases
   // a section may be written under the plugin's name as well as its alias, not under both
   EXPECT_EQ(error_of("  pfo:\n", "  pfo-openscad:\n"), "(accepted)");
   const Scenario by_name = parse_scenario(text.substr(0, text.find("  pfo:\n")) + "  pfo-openscad:\n" +

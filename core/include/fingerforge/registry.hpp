@@ -82,6 +82,9 @@ class Registry {
   /// Like find, but an InputError listing the known names of that kind when there is none.
   const PluginInfo& require(PluginKind kind, const std::string& name) const;
   std::vector<std::string> names(PluginKind kind) const;
+  /// The plugins of a kind with their aliases, as error messages list them:
+  /// "ifm-imprint (also ifm), pfo-ifm, pfo-openscad (also pfo)"; empty when none was found.
+  std::string known_names(PluginKind kind) const;
 
   /// Creates an instance of the plugin of T's kind with that name (an InputError listing the
   /// known names of the kind when there is none).
