@@ -438,7 +438,8 @@ void GraspSimulator::compile_engine_models() const {
       settle_model_ = engine_.compile(world_desc(s.object.X_WO, std::nullopt));
       // The grasp model with the TCP at the world origin: its finger poses on the base are then
       // X_TG⁻¹·X_TF exactly as the gripper defines them, whatever grasp a world is reset to.
-      grasp_worlds_ = std::make_unique<WorldPool>(engine_.compile(world_desc(s.object.X_WO, Pose::Identity())));
+      grasp_worlds_ = std::make_unique<WorldPool>(engine_.compile(world_desc(s.object.X_WO, Pose::Identity())),
+                                                   reuse_ == WorldReuse::Pooled);
     } catch (const std::invalid_argument& e) {
       throw InputError(s.file.string() + ": engine." + std::string(e.what()));
     }
@@ -550,13 +551,11 @@ GraspRecord GraspSimulator::simulate(const Pose& X_OT, const std::optional<Pose>
       run.lift();
       end = run.hold_and_classify(expected, nominal_once_done_);
     }
-    if (reuse_ == WorldReuse::FreshPerGrasp) world->discard();
     return run.finish(*end);
   } catch (const Failure& f) {
     // The protocol's checks stopped the grasp between steps: a collision or a drop leaves an
     // ordinary state, which reset() starts over; an exploded one (NaN, a time-out) is not kept.
-    const bool exploded = f.reason.rfind(reason::kSimulation, 0) == 0;
-    if (world && (exploded || reuse_ == WorldReuse::FreshPerGrasp)) world->discard();
+    if (world && f.reason.rfind(reason::kSimulation, 0) == 0) world->discard();
     return run.finish({Outcome::Failure, f.reason});
   } catch (const InputError&) {
     throw;  // a bad setting is the user's error, not the grasp's

@@ -26,6 +26,7 @@ std::size_t WorldPool::worlds_made() const {
 }
 
 void WorldPool::give_back(std::unique_ptr<World> w) {
+  if (!keep_) return;  // dropped here
   std::lock_guard<std::mutex> lock(mutex_);
   free_.push_back(std::move(w));
 }

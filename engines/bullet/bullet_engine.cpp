@@ -142,9 +142,7 @@ class BulletWorld final : public World {
     bodies_.resize(desc_.bodies.size(), nullptr);
     X_BC_.resize(desc_.bodies.size(), Pose::Identity());
     X_WB_.resize(desc_.bodies.size(), Pose::Identity());
-    std::vector<Pose> X_WB0;
-    for (const BodyDesc& bd : desc_.bodies) X_WB0.push_back(bd.X_WB);
-    reset(X_WB0);
+    reset(desc_.initial_poses());
   }
   ~BulletWorld() override { clear(); }
 
@@ -154,8 +152,7 @@ class BulletWorld final : public World {
   // transforms, accumulated forces, a slider its motor's impulses), in the order a new world
   // makes them, so Bullet's arrays of bodies, constraints and manifolds have a new world's order.
   void reset(const std::vector<Pose>& X_WB) override {
-    if (X_WB.size() != desc_.bodies.size())
-      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    desc_.check_poses(X_WB);
     clear();
     solver_.reset();
     X_W0_ = X_WB;

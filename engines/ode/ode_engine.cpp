@@ -111,9 +111,7 @@ class OdeWorld final : public World {
     com_.resize(desc_.bodies.size(), Vec3::Zero());
     X_WB_.resize(desc_.bodies.size(), Pose::Identity());
     for (std::size_t i = 0; i < desc_.bodies.size(); ++i) add_body(static_cast<int>(i), desc_.bodies[i]);
-    std::vector<Pose> X_WB0;
-    for (const BodyDesc& b : desc_.bodies) X_WB0.push_back(b.X_WB);
-    reset(X_WB0);
+    reset(desc_.initial_poses());
   }
   ~OdeWorld() override {
     dJointGroupDestroy(contact_group_);
@@ -127,8 +125,7 @@ class OdeWorld final : public World {
   // sliders are made again because ODE fixes a slider's reference offset from the bodies' poses
   // when it is made; the contact query is made again because it tracks contacts.
   void reset(const std::vector<Pose>& X_WB) override {
-    if (X_WB.size() != desc_.bodies.size())
-      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    desc_.check_poses(X_WB);
     ensure_ode_thread();  // a kept world may go on on another thread than the one that made it
     dJointGroupEmpty(contact_group_);
     for (dJointID& j : slider_)

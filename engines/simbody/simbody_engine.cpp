@@ -167,9 +167,7 @@ class SimbodyWorld final : public ff::World {
 
     system_.realizeTopology();
     default_state_ = system_.getDefaultState();
-    std::vector<Pose> X_WB0;
-    for (const ff::BodyDesc& bd : d.bodies) X_WB0.push_back(bd.X_WB);
-    reset(X_WB0);
+    reset(desc_.initial_poses());
   } catch (const SimTK::Exception::Base& e) {
     throw std::runtime_error(std::string("simbody: ") + e.what());
   }
@@ -179,8 +177,7 @@ class SimbodyWorld final : public ff::World {
   // the system's default state and the integrator is made again (it keeps step-size history).
   // The fingers' entries of X_WB are not read: a finger sits on its slider at q = 0 (open).
   void reset(const std::vector<Pose>& X_WB) override {
-    if (X_WB.size() != desc_.bodies.size())
-      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(desc_.bodies.size()) + " bodies");
+    desc_.check_poses(X_WB);
     X_W0_ = X_WB;
     state_ = default_state_;
     for (std::size_t i = 0; i < desc_.bodies.size(); ++i) {

@@ -213,9 +213,7 @@ class RecordingWorld final : public World {
   // a world used without a reset (the settling world) records from where it was made
   void record(const Command& c) {
     if (!r_) {
-      std::vector<Pose> X_WB;
-      for (const BodyDesc& b : d_.bodies) X_WB.push_back(b.X_WB);
-      out_.push_back({d_, X_WB, {}});
+      out_.push_back({d_, d_.initial_poses(), {}});
       r_ = &out_.back();
     }
     r_->commands.push_back(c);

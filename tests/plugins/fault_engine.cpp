@@ -14,9 +14,7 @@ namespace {
 
 class FaultWorld final : public ff::World {
  public:
-  explicit FaultWorld(const ff::ModelDesc& d) : d_(d) {
-    for (const auto& b : d.bodies) X_.push_back(b.X_WB);
-  }
+  explicit FaultWorld(const ff::ModelDesc& d) : d_(d), X_(d.initial_poses()) {}
   void reset(const std::vector<ff::Pose>& X_WB) override {
     X_ = X_WB;
     v_ = ff::Vec3::Zero();

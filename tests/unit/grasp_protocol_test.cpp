@@ -21,8 +21,8 @@ using TouchPattern = std::function<bool(int f, long h, long hold_steps)>;
 
 class ScriptedWorld final : public World {
  public:
-  ScriptedWorld(const ModelDesc& d, TouchPattern touch, long hold_steps) : d_(d), touch_(std::move(touch)), hold_steps_(hold_steps) {
-    for (const BodyDesc& b : d.bodies) X_.push_back(b.X_WB);
+  ScriptedWorld(const ModelDesc& d, TouchPattern touch, long hold_steps)
+      : d_(d), touch_(std::move(touch)), hold_steps_(hold_steps), X_(d.initial_poses()) {
     for (std::size_t i = 0; i < d.bodies.size(); ++i)
       if (d.bodies[i].role == BodyRole::Object) object_ = static_cast<int>(i);
   }

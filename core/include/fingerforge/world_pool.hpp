@@ -18,7 +18,9 @@ namespace ff {
 
 class WorldPool {
  public:
-  explicit WorldPool(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
+  /// keep = false: worlds given back are dropped, so every grasp gets a new one (the reference
+  /// reuse is checked against).
+  explicit WorldPool(std::shared_ptr<const Model> model, bool keep = true) : model_(std::move(model)), keep_(keep) {}
   WorldPool(const WorldPool&) = delete;
   WorldPool& operator=(const WorldPool&) = delete;
 
@@ -52,6 +54,7 @@ class WorldPool {
   void give_back(std::unique_ptr<World> w);
 
   std::shared_ptr<const Model> model_;
+  const bool keep_;
   mutable std::mutex mutex_;
   std::vector<std::unique_ptr<World>> free_;
   std::size_t made_ = 0;

@@ -15,6 +15,7 @@
 #pragma once
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -82,6 +83,17 @@ struct ModelDesc {
   /// String-keyed engine settings from the scenario (engine.settings) and --engine-set.
   std::map<std::string, std::string> settings;
 
+  /// The bodies' initial poses, by id: what a new world starts from.
+  std::vector<Pose> initial_poses() const {
+    std::vector<Pose> X_WB;
+    for (const BodyDesc& b : bodies) X_WB.push_back(b.X_WB);
+    return X_WB;
+  }
+  /// For World::reset: throws std::invalid_argument unless X_WB has a pose for every body.
+  void check_poses(const std::vector<Pose>& X_WB) const {
+    if (X_WB.size() != bodies.size())
+      throw std::invalid_argument("reset: " + std::to_string(X_WB.size()) + " poses for " + std::to_string(bodies.size()) + " bodies");
+  }
   /// Coulomb μ of a contact between two body ids of core's contacts (−1, the ground plane,
   /// counts as a fixture).
   double mu_between(int body_a, int body_b) const {
