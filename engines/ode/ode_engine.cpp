@@ -33,6 +33,7 @@ struct Settings {
   double coupling_damping;          // N·s/m
   double surface_layer_m;
   double contact_tracking_m;  // ContactQuery::find_tracked's tolerance (0: found every step)
+  int coulomb_solves;         // at most this many solves of a step with contacts (1: no re-solve)
 };
 
 const std::vector<SettingSpec<Settings>>& settings_table() {
@@ -41,7 +42,8 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"cfm", "1e-10", 0, 1, 1, &Settings::cfm},
                                          {"contact_erp", "0.2", 0, 1, 1, &Settings::contact_erp},
                                          {"contact_cfm", "1e-6", 0, 1, 1, &Settings::contact_cfm},
-                                         {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m}};
+                                         {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m},
+                                         {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves}};
     add_shared_settings(t);
     return t;
   }();
@@ -189,8 +191,9 @@ class OdeWorld final : public World {
   // nearest point of the same pair (ODE's own pyramid for a new point), then, while some contact
   // is off Coulomb's law — friction above μ·N, or slipping with friction below μ·N — the step is
   // taken again from the same state with the bounds set from the normal forces just solved
-  // (at most kMaxPasses solves; a held part needs one, a wedge closing two to four).
-  static constexpr int kMaxPasses = 4;
+  // (at most `coulomb_solves` solves, default 4; a held part needs one, a wedge closing two to
+  // four). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
+  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default.
   void step() override {
     if (desc_.base >= 0) drive_fingers();
     collide();
@@ -206,7 +209,7 @@ class OdeWorld final : public World {
       dWorldStep(world_, desc_.time_step_s);
       read_forces();
       dJointGroupEmpty(contact_group_);
-      if (pass + 1 >= kMaxPasses || coulomb_holds()) break;
+      if (pass + 1 >= set_.coulomb_solves || coulomb_holds()) break;
       restore_state();
       if (desc_.base >= 0) drive_fingers();
     }

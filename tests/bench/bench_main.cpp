@@ -398,10 +398,17 @@ int bench_bare(int n) {
   // between refreshes (contact_tracking_mm, docs/engines.md): the cost of that approximation
   const GraspSimulator every_step = make_sim(*engine, s, object, true, {{"contact_tracking_mm", "0"}});
   every_step.nominal_record();
+  // the solver's share: the same with the bare row's problem size — 4 manifold points per pair
+  // (ODE's box–box gives the box pinch 4) and one solve per step (no Coulomb re-solve): what the
+  // contact model's fidelity costs (the physics tests and cross-engine figures use 8 and up to 4)
+  Scenario small = s;
+  small.contact.points_per_pair = 4;
+  const GraspSimulator small_lcp = make_sim(*engine, small, object, true, {{"coulomb_solves", "1"}});
+  small_lcp.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
-  std::vector<double> bare, framework, framework_every_step;
-  long bare_steps = 0, framework_steps = 0, every_step_steps = 0;
-  int same_outcome = 0;
+  std::vector<double> bare, framework, framework_every_step, framework_small;
+  long bare_steps = 0, framework_steps = 0, every_step_steps = 0, small_steps = 0;
+  int same_outcome = 0, small_same_outcome = 0;
   double lifted = 0;
   for (int i = 0; i < n; ++i) {
     const bench::BareGrasp b = bench::bare_ode_box_pinch();
@@ -415,6 +422,10 @@ int bench_bare(int n) {
     framework_every_step.push_back(t.wall_ms);
     every_step_steps += t.steps;
     same_outcome += t.outcome == r.outcome;
+    const GraspRecord q = small_lcp.run(grasps[i].X_OT);
+    framework_small.push_back(q.wall_ms);
+    small_steps += q.steps;
+    small_same_outcome += q.outcome == r.outcome;
   }
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
@@ -424,8 +435,12 @@ int bench_bare(int n) {
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
               "  contacts found every step", n, median(framework_every_step), p90(framework_every_step), every_step_steps / n,
               same_outcome, n);
-  std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f)\n", median(framework) / median(bare),
-              median(framework_every_step) / median(bare));
+  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
+              "  4 points per pair, one solve", n, median(framework_small), p90(framework_small), small_steps / n,
+              small_same_outcome, n);
+  std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f)\n",
+              median(framework) / median(bare), median(framework_every_step) / median(bare),
+              median(framework_small) / median(bare));
   return 0;
 }
 

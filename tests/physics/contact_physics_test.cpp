@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <map>
 #include <numbers>
 
 #include "fingerforge/field_contacts.hpp"
@@ -41,29 +43,60 @@ std::string num(double v) { return std::to_string(v); }
 // touched and stays 3 mm off. θ = 30° (tan 0.58); μ = 0.4 slides, μ = 0.8 stays. The groove is
 // 24 mm wide at the face: the peg touches the flanks (5 mm + 3 mm off the middle), never the
 // rims.
-TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
-  test::TempDir dir;
-  const double theta = 30 * kDeg, W = 12, D = W * std::tan(theta), y1 = (D + 1) / std::tan(theta);
+namespace {
+constexpr double kGrooveTheta = 30 * kDeg;
+FingerPair v_groove_fingers(const test::TempDir& dir) {
+  const double W = 12, D = W * std::tan(kGrooveTheta), y1 = (D + 1) / std::tan(kGrooveTheta);
   const std::string vfinger = "difference() { translate([-16,-15,-50]) cube([16,30,50]);"
                               " translate([0,0,-51]) linear_extrude(52) polygon([[1," + num(-y1) + "],[" + num(-D) +
                               ",0],[1," + num(y1) + "]]); }";
   FingerPair vv;
   vv.left = vv.right = scad_solid(dir, "vfinger", vfinger);
   vv.description = "v-groove 30°";
+  return vv;
+}
+// How far the peg, started 3 mm off across the groove, ends from its bottom (mm).
+double peg_offset_after_grasp_mm(const GraspSimulator& sim, const Scenario& s) {
+  const GraspRecord r = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, 0.003, 0), Vec3::Zero()));
+  EXPECT_TRUE(r.held()) << r.reason;
+  return std::abs(r.X_TO_final.translation().y()) * 1e3;
+}
+}  // namespace
+
+TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
+  test::TempDir dir;
+  const double theta = kGrooveTheta;
+  const FingerPair vv = v_groove_fingers(dir);
   for (double mu : {0.4, 0.8}) {
     SCOPED_TRACE(mu);
     Scenario s = load_scenario(test::scenario("peg"));
     s.material.mu_finger_object = mu;
-    const GraspSimulator sim = simulator(s, vv);
-    const GraspRecord r = sim.run(s.X_OT_nominal * offset_pose(Vec3(0, 0.003, 0), Vec3::Zero()));
-    ASSERT_TRUE(r.held()) << r.reason;
-    const double y_mm = std::abs(r.X_TO_final.translation().y()) * 1e3;
+    const double y_mm = peg_offset_after_grasp_mm(simulator(s, vv), s);
     if (std::tan(theta) > mu) {
       EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
     } else {
       EXPECT_NEAR(y_mm, 3.0, 0.3) << "the peg is wedged: friction holds it where it first touched";
     }
   }
+}
+
+// ODE's direct solver bounds friction by μ times each contact's normal force in the problem
+// without friction; in a wedge friction itself raises the normal forces, so that bound is too
+// small. The ODE plugin re-solves a step until Coulomb's law holds (`coulomb_solves`, default
+// 4): with one solve per step the wedged peg (μ = 0.8 > tan 30°, it must stay 3 mm off) is
+// not held where it touched. The setting exists for speed studies (docs/performance.md).
+TEST(OdeCoulombSolves, OneSolvePerStepLetsTheWedgedPegSlide) {
+  test::TempDir dir;
+  const FingerPair vv = v_groove_fingers(dir);
+  const auto engine = Registry::global().create<Engine>("ode");
+  Scenario s = load_scenario(test::scenario("peg"));
+  s.material.mu_finger_object = 0.8;
+  auto offset_mm = [&](const std::map<std::string, std::string>& settings) {
+    return peg_offset_after_grasp_mm(GraspSimulator(*engine, std::make_shared<const GraspModel>(compile_model(s, vv)), settings), s);
+  };
+  const double resolved = offset_mm({}), once = offset_mm({{"coulomb_solves", "1"}});
+  EXPECT_NEAR(resolved, 3.0, 0.3) << "re-solved until Coulomb's law holds: wedged where it first touched";
+  EXPECT_LT(once, 2.5) << "one solve per step: the pyramid's bound lets the wedged peg slide";
 }
 
 // A 2 mm wall, 50 g, standing on the plate, pinched on its faces by flat block fingers whose

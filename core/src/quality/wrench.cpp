@@ -46,7 +46,7 @@ double ferrari_canny(const std::vector<WrenchContact>& contacts, double mu, doub
   qhT* qh = &qh_qh;
   std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
   qh_zero(qh, devnull.get());
-  char options[] = "qhull Qt";
+  char options[] = "qhull";
   const int exitcode = qh_new_qhull(qh, 6, count, points.data(), False, options, nullptr, devnull.get());
   double eps = 0.0;
   if (exitcode == 0) {
