@@ -84,6 +84,7 @@ class FieldContactQuery final : public ContactQuery {
     bool valid = false;
     Pose X_FS = Pose::Identity();
     std::vector<int> near;
+    std::vector<double> phi;  // each near sample's φ when listed
   };
   void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
@@ -226,11 +227,18 @@ void FieldContactQuery::remember(UnitCache& u, int a, int b, const std::vector<P
 // one body has moved margin / kLipschitz. A full walk skips the tree's nodes whose sphere
 // cannot come within the margin of f (by its coarse lower bound) and lists the samples within it.
 // Either way every sample that is inside is found and the result is that of a full walk:
-// the list only saves the walk and the probes of samples far from the surface.
+// the list only saves the walk and the probes of samples far from the surface. A listed
+// sample keeps its φ of then: while that exceeds how far φ can have fallen since (kLipschitz
+// times how far it moved), it cannot be inside, and is not probed either — a part resting in
+// its pocket probes only the samples that touch.
 constexpr double kLipschitz = 2.0;  // ≥ √3, the interpolant's bound
 // The margin, in fine voxels: within the fine band's 3 outside, so "within the margin" is a
 // real distance and not the band's background value.
 constexpr double kMarginVoxels = 1.0;
+// A listed sample whose φ then was more than its possible fall since is outside now and not
+// probed; this slack (far above the interpolant's rounding, far below any contact depth) keeps
+// the test on the safe side.
+constexpr double kSkipSlack_m = 1e-9;
 
 void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list) {
   const SolidField& s = *model_.bodies[s_body].field;
@@ -261,8 +269,13 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
   };
   Vec3 g_F;
-  if (list.valid && kLipschitz * motion_bound(list.X_FS, X_FS, s.sample_radius_m()) < margin) {
-    for (int i : list.near) {
+  // how much any sample's φ can have fallen since the list was made
+  const double fall = list.valid ? kLipschitz * motion_bound(list.X_FS, X_FS, s.sample_radius_m()) : margin;
+  if (fall < margin) {
+    for (std::size_t k = 0; k < list.near.size(); ++k) {
+      // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
+      if (list.phi[k] - fall > kSkipSlack_m) continue;
+      const int i = list.near[k];
       const Vec3 p_F = X_FS * s.samples()[i].p_B;
       const double phi = probe.phi_gradient(p_F, g_F);
       take_if_inside(i, phi, p_F, g_F);
@@ -272,6 +285,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   list.valid = true;
   list.X_FS = X_FS;
   list.near.clear();
+  list.phi.clear();
   // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
   // interpolant is above the margin
   const double reach = margin + voxel;
@@ -283,6 +297,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     const double phi = probe.phi_gradient(p_F, g_F);
     if (phi >= margin) return;
     list.near.push_back(i);
+    list.phi.push_back(phi);
     take_if_inside(i, phi, p_F, g_F);
   };
   s.for_each_sample(cannot_reach, probe_sample, stack_);

@@ -19,27 +19,82 @@
 
 namespace ff {
 
+// The fine grid's leaves (8³ voxels each) in a dense table over the box of its leaf nodes, so
+// that a voxel's leaf is one array read away. OpenVDB's accessor caches the last node of each
+// level it visited, but a probe outside them walks root → internal → internal → leaf, and the
+// samples of a contact patch hop between leaves. Values are read from the same leaf buffers,
+// so every probe returns exactly what the accessor would.
+class LeafTable {
+ public:
+  using Leaf = openvdb::FloatGrid::TreeType::LeafNodeType;
+  static constexpr int kDim = static_cast<int>(Leaf::DIM);
+
+  void build(const openvdb::FloatGrid& grid) {
+    std::vector<const Leaf*> all;
+    for (auto it = grid.tree().cbeginLeaf(); it; ++it) all.push_back(&*it);
+    if (all.empty()) return;
+    openvdb::Coord lo = all.front()->origin(), hi = lo;
+    for (const Leaf* l : all) {
+      lo.minComponent(l->origin());
+      hi.maxComponent(l->origin());
+    }
+    origin_ = lo;
+    for (int a = 0; a < 3; ++a) n_[a] = (hi[a] - lo[a]) / kDim + 1;
+    table_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], nullptr);
+    for (const Leaf* l : all) table_[index(l->origin())] = l;
+  }
+  // The leaf holding voxel c, or nullptr where the tree has no leaf (a tile: read through the
+  // accessor).
+  const Leaf* leaf(const openvdb::Coord& c) const {
+    const int i = c.x() - origin_.x(), j = c.y() - origin_.y(), k = c.z() - origin_.z();
+    if (i < 0 || j < 0 || k < 0) return nullptr;
+    const int li = i / kDim, lj = j / kDim, lk = k / kDim;
+    if (li >= n_[0] || lj >= n_[1] || lk >= n_[2]) return nullptr;
+    return table_[(static_cast<std::size_t>(li) * n_[1] + lj) * n_[2] + lk];
+  }
+  std::size_t memory_bytes() const { return table_.size() * sizeof(const Leaf*); }
+
+ private:
+  std::size_t index(const openvdb::Coord& leaf_origin) const {
+    return (static_cast<std::size_t>((leaf_origin.x() - origin_.x()) / kDim) * n_[1] + (leaf_origin.y() - origin_.y()) / kDim) * n_[2] +
+           (leaf_origin.z() - origin_.z()) / kDim;
+  }
+  openvdb::Coord origin_;  // the lowest leaf origin (voxels)
+  int n_[3] = {0, 0, 0};   // leaves per axis
+  std::vector<const Leaf*> table_;
+};
+
 struct SolidField::Grids {
   openvdb::FloatGrid::Ptr fine;
+  LeafTable leaves;
   double voxel = 0;
 };
 
 struct SolidField::Probe::Impl {
-  explicit Impl(const SolidField& f) : acc(f.grids_->fine->getConstAccessor()), inv_voxel(1.0 / f.grids_->voxel), voxel(f.grids_->voxel) {}
+  using Leaf = LeafTable::Leaf;
+  using ValueType = float;  // for OpenVDB's sampler, which reads voxels through getValue below
+  explicit Impl(const SolidField& f)
+      : acc(f.grids_->fine->getConstAccessor()), leaves(f.grids_->leaves), inv_voxel(1.0 / f.grids_->voxel), voxel(f.grids_->voxel) {}
   openvdb::FloatGrid::ConstAccessor acc;
+  const LeafTable& leaves;
   double inv_voxel, voxel;
-  double sample(const Vec3& p) {
+  // One voxel's value: from its leaf's buffer, or through the accessor where there is no leaf.
+  float getValue(const openvdb::Coord& c) const {
+    if (const Leaf* leaf = leaves.leaf(c)) return leaf->buffer().data()[Leaf::coordToOffset(c)];
+    return acc.getValue(c);
+  }
+  // OpenVDB's own trilinear sampler (it takes any object with getValue(Coord)): the same
+  // arithmetic on the same values as sampling the grid through its accessor.
+  double sample(const Vec3& p) const {
     const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
-    return openvdb::tools::BoxSampler::sample(acc, ijk);
+    return openvdb::tools::BoxSampler::sample(*this, ijk);
   }
   // The 8 voxel values of the cell at c. When the cell lies within one leaf (7 in 8 per axis)
-  // they are read from the leaf's buffer directly, past the accessor's per-value tree lookup;
-  // the values are the same either way.
-  void corners(const openvdb::Coord& c, double v[2][2][2]) {
-    using Leaf = openvdb::FloatGrid::TreeType::LeafNodeType;
+  // they are read from that leaf's buffer in one go.
+  void corners(const openvdb::Coord& c, double v[2][2][2]) const {
     constexpr int kMask = Leaf::DIM - 1;
     if ((c.x() & kMask) < kMask && (c.y() & kMask) < kMask && (c.z() & kMask) < kMask)
-      if (const Leaf* leaf = acc.probeConstLeaf(c)) {
+      if (const Leaf* leaf = leaves.leaf(c)) {
         const float* d = leaf->buffer().data() + Leaf::coordToOffset(c);
         constexpr int sx = 1 << (2 * Leaf::LOG2DIM), sy = 1 << Leaf::LOG2DIM;
         for (int i = 0; i < 2; ++i)
@@ -49,7 +104,7 @@ struct SolidField::Probe::Impl {
       }
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) v[i][j][k] = acc.getValue(c.offsetBy(i, j, k));
+        for (int k = 0; k < 2; ++k) v[i][j][k] = getValue(c.offsetBy(i, j, k));
   }
   // The trilinear interpolant and its own gradient, from the 8 voxels of p's cell.
   double sample_with_gradient(const Vec3& p, Vec3& g) {
@@ -303,6 +358,7 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
   f->grids_ = std::make_unique<Grids>();
   f->grids_->voxel = set.voxel_m;
   f->grids_->fine = level_set(mesh, set.voxel_m, 3.0, std::max(3.0, set.interior_band_m / set.voxel_m));
+  f->grids_->leaves.build(*f->grids_->fine);
 
   // The coarse bound: a wide-band field at h ≥ 1 mm, copied into a dense array over the box
   // grown by the band. φ is 1-Lipschitz, so φ(p) ≥ φ(centre of p's cell) − h (≥ the half
@@ -351,7 +407,7 @@ double SolidField::lower_bound(const Vec3& p) const {
 }
 
 std::size_t SolidField::memory_bytes() const {
-  return grids_->fine->memUsage() + coarse_.size() * sizeof(float) + samples_.size() * sizeof(SurfaceSample) +
+  return grids_->fine->memUsage() + grids_->leaves.memory_bytes() + coarse_.size() * sizeof(float) + samples_.size() * sizeof(SurfaceSample) +
          nodes_.size() * sizeof(SampleNode);
 }
 

@@ -69,7 +69,7 @@ class SolidField {
       for (int i = n.begin; i < n.end; ++i) visit(i);
     }
   }
-  /// Bytes held: fine grid, coarse grid, samples and tree.
+  /// Bytes held: fine grid and its leaf table, coarse grid, samples and tree.
   std::size_t memory_bytes() const;
   std::size_t active_voxels() const;
 
