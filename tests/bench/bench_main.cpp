@@ -400,7 +400,8 @@ int bench_bare(int n) {
   every_step.nominal_record();
   // the solver's share: the same with the bare row's problem size — 4 manifold points per pair
   // (ODE's box–box gives the box pinch 4) and one solve per step (no Coulomb re-solve): what the
-  // contact model's fidelity costs (the physics tests and cross-engine figures use 8 and up to 4)
+  // contact model's fidelity costs (the physics tests and cross-engine figures use 8 points per
+  // pair and up to 4 solves per step)
   Scenario small = s;
   small.contact.points_per_pair = 4;
   const GraspSimulator small_lcp = make_sim(*engine, small, object, true, {{"coulomb_solves", "1"}});
