@@ -41,23 +41,25 @@ class LeafTable {
     origin_ = lo;
     for (int a = 0; a < 3; ++a) n_[a] = (hi[a] - lo[a]) / kDim + 1;
     table_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], nullptr);
-    for (const Leaf* l : all) table_[index(l->origin())] = l;
+    for (const Leaf* l : all) table_[slot(l->origin())] = l;
   }
   // The leaf holding voxel c, or nullptr where the tree has no leaf (a tile: read through the
   // accessor).
   const Leaf* leaf(const openvdb::Coord& c) const {
-    const int i = c.x() - origin_.x(), j = c.y() - origin_.y(), k = c.z() - origin_.z();
-    if (i < 0 || j < 0 || k < 0) return nullptr;
-    const int li = i / kDim, lj = j / kDim, lk = k / kDim;
-    if (li >= n_[0] || lj >= n_[1] || lk >= n_[2]) return nullptr;
-    return table_[(static_cast<std::size_t>(li) * n_[1] + lj) * n_[2] + lk];
+    const std::size_t s = slot(c);
+    return s == kOutside ? nullptr : table_[s];
   }
   std::size_t memory_bytes() const { return table_.size() * sizeof(const Leaf*); }
 
  private:
-  std::size_t index(const openvdb::Coord& leaf_origin) const {
-    return (static_cast<std::size_t>((leaf_origin.x() - origin_.x()) / kDim) * n_[1] + (leaf_origin.y() - origin_.y()) / kDim) * n_[2] +
-           (leaf_origin.z() - origin_.z()) / kDim;
+  static constexpr std::size_t kOutside = static_cast<std::size_t>(-1);
+  // The table slot of the leaf that holds voxel c, kOutside beyond the table's box.
+  std::size_t slot(const openvdb::Coord& c) const {
+    const int i = c.x() - origin_.x(), j = c.y() - origin_.y(), k = c.z() - origin_.z();
+    if (i < 0 || j < 0 || k < 0) return kOutside;
+    const int li = i / kDim, lj = j / kDim, lk = k / kDim;
+    if (li >= n_[0] || lj >= n_[1] || lk >= n_[2]) return kOutside;
+    return (static_cast<std::size_t>(li) * n_[1] + lj) * n_[2] + lk;
   }
   openvdb::Coord origin_;  // the lowest leaf origin (voxels)
   int n_[3] = {0, 0, 0};   // leaves per axis

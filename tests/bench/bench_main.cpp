@@ -407,9 +407,17 @@ int bench_bare(int n) {
   const GraspSimulator small_lcp = make_sim(*engine, small, object, true, {{"coulomb_solves", "1"}});
   small_lcp.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
-  std::vector<double> bare, framework, framework_every_step, framework_small;
-  long bare_steps = 0, framework_steps = 0, every_step_steps = 0, small_steps = 0;
-  int same_outcome = 0, small_same_outcome = 0;
+  // the rows run beside the default one, each against its outcomes
+  struct Variant {
+    const char* label;
+    const GraspSimulator* sim;
+    std::vector<double> wall = {};
+    long steps = 0;
+    int same_outcome = 0;
+  };
+  Variant variants[] = {{"  contacts found every step", &every_step}, {"  4 points per pair, one solve", &small_lcp}};
+  std::vector<double> bare, framework;
+  long bare_steps = 0, framework_steps = 0;
   double lifted = 0;
   for (int i = 0; i < n; ++i) {
     const bench::BareGrasp b = bench::bare_ode_box_pinch();
@@ -419,29 +427,23 @@ int bench_bare(int n) {
     const GraspRecord r = sim.run(grasps[i].X_OT);
     framework.push_back(r.wall_ms);
     framework_steps += r.steps;
-    const GraspRecord t = every_step.run(grasps[i].X_OT);
-    framework_every_step.push_back(t.wall_ms);
-    every_step_steps += t.steps;
-    same_outcome += t.outcome == r.outcome;
-    const GraspRecord q = small_lcp.run(grasps[i].X_OT);
-    framework_small.push_back(q.wall_ms);
-    small_steps += q.steps;
-    small_same_outcome += q.outcome == r.outcome;
+    for (Variant& v : variants) {
+      const GraspRecord t = v.sim->run(grasps[i].X_OT);
+      v.wall.push_back(t.wall_ms);
+      v.steps += t.steps;
+      v.same_outcome += t.outcome == r.outcome;
+    }
   }
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
               bare_steps, lifted * 1e3);
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
               p90(framework), framework_steps / n);
-  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
-              "  contacts found every step", n, median(framework_every_step), p90(framework_every_step), every_step_steps / n,
-              same_outcome, n);
-  std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n",
-              "  4 points per pair, one solve", n, median(framework_small), p90(framework_small), small_steps / n,
-              small_same_outcome, n);
+  for (const Variant& v : variants)
+    std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n", v.label, n, median(v.wall),
+                p90(v.wall), v.steps / n, v.same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f)\n",
-              median(framework) / median(bare), median(framework_every_step) / median(bare),
-              median(framework_small) / median(bare));
+              median(framework) / median(bare), median(variants[0].wall) / median(bare), median(variants[1].wall) / median(bare));
   return 0;
 }
 
