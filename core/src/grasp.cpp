@@ -33,6 +33,19 @@ const char* to_string(Outcome o) {
   return "?";
 }
 
+// The names of the protocol's phases (docs/grasp.md): placed with the fingers open, approach
+// along z_T, close until the hand rests, lift, hold; then the record is classified.
+const char* to_string(GraspPhase p) {
+  switch (p) {
+    case GraspPhase::Place: return "place";
+    case GraspPhase::Approach: return "approach";
+    case GraspPhase::Close: return "close";
+    case GraspPhase::Lift: return "lift";
+    case GraspPhase::Hold: return "hold";
+  }
+  return "?";
+}
+
 Pose offset_pose(const Vec3& p, const Vec3& w) {
   Pose X = Pose::Identity();
   X.linear() = rotation_from_rotvec(w);
@@ -93,20 +106,6 @@ struct Failure {
   std::string reason;
 };
 
-// The grasp protocol's phases, in order (docs/grasp.md): placed with the fingers open, approach
-// along z_T, close until the hand rests, lift, hold; then the record is classified.
-enum class Phase { Place, Approach, Close, Lift, Hold };
-const char* to_string(Phase p) {
-  switch (p) {
-    case Phase::Place: return "place";
-    case Phase::Approach: return "approach";
-    case Phase::Close: return "close";
-    case Phase::Lift: return "lift";
-    case Phase::Hold: return "hold";
-  }
-  return "?";
-}
-
 // How a grasp ended, when a phase decides it (a failure the checks find is thrown instead).
 struct Ending {
   Outcome outcome;
@@ -149,14 +148,14 @@ class GraspRun {
 
   // 2. Approach along z_T, fingers held open.
   void approach() {
-    phase_ = Phase::Approach;
+    enter(GraspPhase::Approach);
     w_->set_finger_motor(-P_.close_speed_m_s, s_.gripper.force_N);
     move_base(approach_W_, P_.approach_distance_m, P_.approach_speed_m_s);
   }
 
   // 3. Close and wait for rest; a hand that closed on nothing has missed.
   std::optional<Ending> close() {
-    phase_ = Phase::Close;
+    enter(GraspPhase::Close);
     w_->set_finger_motor(P_.close_speed_m_s, s_.gripper.force_N);
     const double travel = s_.gripper.stroke_m / 2;
     double q_prev[2] = {w_->finger_position(0), w_->finger_position(1)};
@@ -198,14 +197,14 @@ class GraspRun {
 
   // 4. Lift straight up.
   void lift() {
-    phase_ = Phase::Lift;
+    enter(GraspPhase::Lift);
     move_base(Vec3::UnitZ(), P_.lift_distance_m, P_.lift_speed_m_s);
   }
 
   // 5. Hold, then 6. classify: dropped, or held and judged by the scenario's alignment test
   // against the expected pose (none: this is the nominal grasp itself).
   std::optional<Ending> hold_and_classify(const std::optional<Pose>& expected, bool nominal_known) {
-    phase_ = Phase::Hold;
+    enter(GraspPhase::Hold);
     // Which finger touched the object at the end of the hold is judged over the last
     // kTouchWindow steps, not from the last step alone: a rigid-contact solver (Bullet's
     // sequential impulses) can push a resting contact exactly out of penetration, so its points
@@ -255,6 +254,7 @@ class GraspRun {
   }
 
   GraspRecord finish(Ending e) {
+    enter(phase_);  // the last phase's cost
     rec_.outcome = e.outcome;
     rec_.reason = std::move(e.reason);
     rec_.sim_time_s = t_;
@@ -270,6 +270,17 @@ class GraspRun {
   template <class A, class B>
   static bool pair_is(const Contact& c, A pa, B pb) {
     return (pa(c.body_a) && pb(c.body_b)) || (pa(c.body_b) && pb(c.body_a));
+  }
+
+  // The phase that ends now is charged its steps and wall time; p starts.
+  void enter(GraspPhase p) {
+    const auto now = std::chrono::steady_clock::now();
+    PhaseCost& c = rec_.phase_cost[static_cast<int>(phase_)];
+    c.steps += rec_.steps - phase_steps0_;
+    c.wall_ms += std::chrono::duration<double, std::milli>(now - phase_t0_).count();
+    phase_t0_ = now;
+    phase_steps0_ = rec_.steps;
+    phase_ = p;
   }
 
   // The record's contacts at hold: the finger–object contacts of the last step.
@@ -314,7 +325,7 @@ class GraspRun {
       if (pair_is(c, gripper, env))
         throw Failure{std::string(reason::kCollision) + ": gripper touched the fixture (" + phase + ")"};
       // the prescribed (infinitely strong) base driving a finger into the object: a crash
-      if (phase_ == Phase::Approach && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
+      if (phase_ == GraspPhase::Approach && pair_is(c, gripper, is_object) && c.depth_m > 0.001)
         throw Failure{std::string(reason::kCollision) + ": gripper crashed into the object (approach)"};
     }
     if (sink_ && rec_.steps % 10 == 0) record_frame(true);
@@ -344,7 +355,9 @@ class GraspRun {
   Vec3 p_OQ_ = Vec3::Zero();  ///< the object's point at the TCP when the hand came to rest
   World* w_ = nullptr;  // the simulator's, for this grasp
   double t_ = 0;
-  Phase phase_ = Phase::Place;
+  GraspPhase phase_ = GraspPhase::Place;
+  std::chrono::steady_clock::time_point phase_t0_ = wall0_;  // when phase_ began
+  long phase_steps0_ = 0;                                    // rec_.steps then
   GraspRecord rec_;
 };
 

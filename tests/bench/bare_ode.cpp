@@ -94,22 +94,38 @@ BareGrasp bare_ode_box_pinch() {
   dAllocateODEDataForThread(dAllocateMaskAll);
   const auto t0 = std::chrono::steady_clock::now();
   BareGrasp g;
+  // phase k ends now: its wall time and steps since the previous one ended
+  auto t_phase = t0;
+  long steps_phase = 0;
+  auto end_phase = [&](int k) {
+    const auto now = std::chrono::steady_clock::now();
+    g.phase_ms[k] = std::chrono::duration<double, std::milli>(now - t_phase).count();
+    g.phase_steps[k] = g.steps - steps_phase;
+    t_phase = now;
+    steps_phase = g.steps;
+  };
   {
     Pinch w;
+    end_phase(0);
     auto steps = [&](double vz, double motor, int n) {
       dBodySetLinearVel(w.base, 0, 0, vz);
       for (int i = 0; i < n; ++i, ++g.steps) w.step(motor);
     };
     steps(-kSpeed, 0, static_cast<int>(std::lround(0.02 / kSpeed / kDt)));  // approach
+    end_phase(1);
     dBodySetLinearVel(w.base, 0, 0, 0);
-    for (int i = 0; i < 1000; ++i, ++g.steps) {  // close until both fingers rest
+    for (int i = 0; i < 1000; ++i) {  // close until both fingers rest
       w.step(kSpeed);
+      ++g.steps;
       if (i > 10 && std::abs(dJointGetSliderPositionRate(w.slider[0])) < kRest &&
           std::abs(dJointGetSliderPositionRate(w.slider[1])) < kRest)
         break;
     }
+    end_phase(2);
     steps(kSpeed, kSpeed, static_cast<int>(std::lround(0.05 / kSpeed / kDt)));  // lift
-    steps(0, kSpeed, static_cast<int>(std::lround(0.5 / kDt)));                 // hold
+    end_phase(3);
+    steps(0, kSpeed, static_cast<int>(std::lround(0.5 / kDt)));  // hold
+    end_phase(4);
     g.object_lifted_m = dBodyGetPosition(w.object)[2] - 0.015;
   }
   g.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -7,6 +7,10 @@ struct BareGrasp {
   double wall_ms = 0;
   long steps = 0;
   double object_lifted_m = 0;  ///< how far the cube rose: ≈ the lift (50 mm) when it was held
+  /// By phase, in the framework's order (place, approach, close, lift, hold; place: building
+  /// the world): wall ms and steps, to set beside GraspRecord::phase_cost.
+  double phase_ms[5] = {0, 0, 0, 0, 0};
+  long phase_steps[5] = {0, 0, 0, 0, 0};
 };
 
 /// One grasp, world built and destroyed inside the timing (as the framework's grasps are).

@@ -384,6 +384,36 @@ int bench_overhead(int repeats) {
   return 0;
 }
 
+// Wall time and steps summed by protocol phase over a row's grasps (GraspRecord::phase_cost).
+struct PhaseTotals {
+  double ms[kGraspPhases] = {};
+  long steps[kGraspPhases] = {};
+  int grasps = 0;
+  void add(const double* phase_ms, const long* phase_steps) {
+    for (int k = 0; k < kGraspPhases; ++k) {
+      ms[k] += phase_ms[k];
+      steps[k] += phase_steps[k];
+    }
+    ++grasps;
+  }
+  void add(const GraspRecord& r) {
+    double m[kGraspPhases];
+    long st[kGraspPhases];
+    for (int k = 0; k < kGraspPhases; ++k) {
+      m[k] = r.phase_cost[k].wall_ms;
+      st[k] = r.phase_cost[k].steps;
+    }
+    add(m, st);
+  }
+  // place in ms per grasp (it has no steps), the stepped phases in µs per step and steps per grasp
+  void print(const char* label) const {
+    std::printf("%-34s %8.2f", label, ms[0] / grasps);
+    for (int k = 1; k < kGraspPhases; ++k)
+      std::printf(" %7.1f (%4ld)", steps[k] ? 1e3 * ms[k] / static_cast<double>(steps[k]) : 0.0, steps[k] / grasps);
+    std::printf("\n");
+  }
+};
+
 // Side by side in one process, alternating so that a load change hits both: n grasps of the
 // protocol on bare ODE (bare_ode.cpp) and n perturbed bracket grasps with IFM fingers on the
 // ode plugin, one thread. Target (issue 16): framework / bare ≤ 1.5.
@@ -406,6 +436,28 @@ int bench_bare(int n) {
   small.contact.points_per_pair = 4;
   const GraspSimulator small_lcp = make_sim(*engine, small, object, true, {{"coulomb_solves", "1"}});
   small_lcp.nominal_record();
+  // The bare row's own problem in the framework: the cube scenario made the box pinch of
+  // bare_ode.cpp — a 30 mm cube of 50 g on a plate, two 10 × 10 × 50 mm block fingers, their
+  // tips at the cube's mid-height, each touching after 7.5 mm of travel (open gap 45 mm) — and
+  // its nominal grasp, as the bare row runs one grasp. What the framework costs on the bare
+  // row's problem, with its default manifold (8 points per pair) and with ODE's box–box size
+  // (4), set against what the bracket IFM grasp's harder contact problem costs.
+  Scenario pinch = load_scenario(scenario_file("cube"));
+  pinch.fingers.left = pinch.fingers.right = FingerShape{FingerShape::Kind::Block, 0.01, 0.01, 0.05};
+  pinch.gripper.stroke_m = 0.045;
+  pinch.X_OT_nominal.translation().z() = 0.015 + pinch.fingers.tcp_depth_m;
+  const TriMesh cube = load_solid(pinch.object.mesh, "object");
+  Scenario pinch4 = pinch;
+  pinch4.contact.points_per_pair = 4;
+  struct PinchRow {
+    const char* label;
+    GraspSimulator sim;
+    std::vector<double> wall = {};
+    GraspRecord last = {};
+  };
+  PinchRow pinch_rows[] = {{"fingerforge ode, same box pinch", make_sim(*engine, pinch, cube, false)},
+                           {"  4 points per pair", make_sim(*engine, pinch4, cube, false)}};
+  for (const PinchRow& row : pinch_rows) row.sim.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
   // the rows run beside the default one, each against its outcomes
   struct Variant {
@@ -419,12 +471,20 @@ int bench_bare(int n) {
   std::vector<double> bare, framework;
   long bare_steps = 0, framework_steps = 0;
   double lifted = 0;
+  PhaseTotals bare_phases, pinch_phases, framework_phases;
   for (int i = 0; i < n; ++i) {
     const bench::BareGrasp b = bench::bare_ode_box_pinch();
     bare.push_back(b.wall_ms);
     bare_steps = b.steps;
     lifted = b.object_lifted_m;
+    bare_phases.add(b.phase_ms, b.phase_steps);
+    for (PinchRow& row : pinch_rows) {
+      row.last = row.sim.run(pinch.X_OT_nominal);
+      row.wall.push_back(row.last.wall_ms);
+    }
+    pinch_phases.add(pinch_rows[0].last);
     const GraspRecord r = sim.run(grasps[i].X_OT);
+    framework_phases.add(r);
     framework.push_back(r.wall_ms);
     framework_steps += r.steps;
     for (Variant& v : variants) {
@@ -437,6 +497,10 @@ int bench_bare(int n) {
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
               bare_steps, lifted * 1e3);
+  for (const PinchRow& row : pinch_rows)
+    std::printf("%-34s %8d %10.1f %10.1f %8ld   (%s, cube lifted %.1f mm)\n", row.label, n, median(row.wall), p90(row.wall),
+                row.last.steps, to_string(row.last.outcome),
+                (row.last.X_WO_final.translation().z() - pinch.object.X_WO.translation().z()) * 1e3);
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean)\n", "fingerforge ode, bracket IFM pert.", n, median(framework),
               p90(framework), framework_steps / n);
   for (const Variant& v : variants)
@@ -444,6 +508,15 @@ int bench_bare(int n) {
                 p90(v.wall), v.steps / n, v.same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f)\n",
               median(framework) / median(bare), median(variants[0].wall) / median(bare), median(variants[1].wall) / median(bare));
+  std::printf("the bare row's problem (fingerforge box pinch / bare box pinch): %.2f   (4 points per pair: %.2f)\n",
+              median(pinch_rows[0].wall) / median(bare), median(pinch_rows[1].wall) / median(bare));
+  // where the ratio comes from: each phase's cost per step (the bare row's place is building
+  // its world; the framework's is a kept world's reset and the initial-collision check)
+  std::printf("\n%-34s %8s %14s %14s %14s %14s\n", "by phase: us per step (steps)", "place_ms", "approach", "close",
+              "lift", "hold");
+  bare_phases.print("bare ODE, box pinch");
+  pinch_phases.print("fingerforge ode, same box pinch");
+  framework_phases.print("fingerforge ode, bracket IFM pert.");
   return 0;
 }
 

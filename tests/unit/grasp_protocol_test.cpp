@@ -146,3 +146,26 @@ TEST(GraspProtocol, AFingerGoneForTheEndOfTheHoldLostContact) {
   const GraspRecord brief = nominal_with([](int f, long h, long n) { return f == 1 || h < n - 15; });
   EXPECT_TRUE(brief.held()) << brief.reason;
 }
+
+TEST(GraspProtocol, PhaseCostsAddUpToTheGrasp) {
+  // the cube scenario's protocol: approach 20 mm at 100 mm/s with 50 ms ramps (0.25 s), lift
+  // 50 mm the same way (0.55 s), hold 0.5 s, at 1 ms steps; place takes no step
+  const GraspRecord r = nominal_with([](int, long, long) { return true; });
+  ASSERT_TRUE(r.held()) << r.reason;
+  const auto cost = [&](GraspPhase p) { return r.phase_cost[static_cast<int>(p)]; };
+  EXPECT_EQ(cost(GraspPhase::Place).steps, 0);
+  EXPECT_EQ(cost(GraspPhase::Approach).steps, 250);
+  EXPECT_GT(cost(GraspPhase::Close).steps, 20);  // at least the 20 ms the hand must rest
+  EXPECT_EQ(cost(GraspPhase::Lift).steps, 550);
+  EXPECT_EQ(cost(GraspPhase::Hold).steps, 500);
+  long steps = 0;
+  double wall_ms = 0;
+  for (const PhaseCost& c : r.phase_cost) {
+    EXPECT_GE(c.wall_ms, 0);
+    steps += c.steps;
+    wall_ms += c.wall_ms;
+  }
+  EXPECT_EQ(steps, r.steps);
+  EXPECT_LE(wall_ms, r.wall_ms);
+  EXPECT_GT(wall_ms, 0.5 * r.wall_ms);  // the phases are the grasp, not a part of it
+}

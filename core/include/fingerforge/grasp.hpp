@@ -2,6 +2,7 @@
 // a finger pair, the grasp protocol (settle → place → approach → close → rest → lift → hold →
 // classify) and the record each grasp yields.
 #pragma once
+#include <array>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -34,6 +35,17 @@ inline constexpr const char* kSimulation = "simulation";
 /// Body ids in every world the protocol builds (and in contacts and trajectories).
 inline constexpr int kFixtureBody = 0, kObjectBody = 1, kBaseBody = 2, kLeftFingerBody = 3, kRightFingerBody = 4;
 
+/// The protocol's phases, in order (grasp.cpp runs them; GraspRecord::phase_cost is indexed by them).
+enum class GraspPhase { Place, Approach, Close, Lift, Hold };
+inline constexpr int kGraspPhases = 5;
+const char* to_string(GraspPhase p);
+
+/// What one phase of a grasp cost: its steps and its wall time (stepping, contacts and checks).
+struct PhaseCost {
+  long steps = 0;
+  double wall_ms = 0;
+};
+
 struct GraspRecord {
   Outcome outcome = Outcome::Failure;
   std::string reason;                ///< sub-reason for failures (and detail after ": ")
@@ -45,6 +57,9 @@ struct GraspRecord {
   std::vector<Contact> contacts_at_hold;  ///< finger–object contacts of the hold's last step in which both fingers touched (within its last 20 ms; else of its last step)
   double sim_time_s = 0, wall_ms = 0;
   long steps = 0;
+  /// Where wall_ms went, by phase (GraspPhase; place: the world reset and the initial-collision
+  /// check). A timing for benchmarks: not written to record files, as no result depends on it.
+  std::array<PhaseCost, kGraspPhases> phase_cost{};
   bool held() const { return outcome != Outcome::Failure; }
   std::string reason_class() const { return reason.substr(0, reason.find(':')); }
 };
