@@ -181,10 +181,7 @@ class BulletWorld final : public World {
   void set_finger_position(double q) override {
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
-      const Vec3 axis = side == 0 ? axis_W_ : Vec3(-axis_W_);
-      Pose X = X_W0_[id];
-      X.translation() += axis * q;
-      set_body_pose(id, X);
+      set_body_pose(id, finger_pose_closed_by(X_W0_[id], axis_W_, side == 0, q));
     }
   }
   void set_body_pose(int id, const Pose& X_WB) override {
@@ -233,7 +230,14 @@ class BulletWorld final : public World {
     s.v_WB = v_com + s.w_WB.cross(s.X_WB.translation() - X_WC.translation());
     return s;
   }
-  double finger_position(int side) const override { return slider_[side]->getLinearPos(); }
+  // From the bodies as they are now: btSliderConstraint updates its own position only while the
+  // solver prepares a step (getInfo1), so it would report the position from before the last
+  // step, and after set_finger_position the one from before that.
+  double finger_position(int side) const override {
+    btSliderConstraint* s = slider_[side];
+    s->calculateTransforms(s->getRigidBodyA().getCenterOfMassTransform(), s->getRigidBodyB().getCenterOfMassTransform());
+    return s->getLinDepth();
+  }
   const std::vector<Contact>& contacts() const override { return contacts_; }
 
  private:
@@ -313,7 +317,10 @@ class BulletWorld final : public World {
   }
 
   void drive_fingers() {
-    const double qL = finger_position(0), qR = finger_position(1);
+    // The rack acts on each slider's position as the last step began (Bullet's own measure,
+    // updated while the solver prepares a step): its gain, stiffness and damping were tuned with
+    // that one-step delay, and without it some bracket grasps never came to rest.
+    const double qL = slider_[0]->getLinearPos(), qR = slider_[1]->getLinearPos();
     const double dt = desc_.time_step_s;
     const RackDrive r = rack_drive(motor_speed_, set_.coupling_gain, set_.coupling_stiffness, set_.coupling_damping, qL, qR,
                                    (qL - last_q_[0]) / dt, (qR - last_q_[1]) / dt);

@@ -161,10 +161,7 @@ class OdeWorld final : public World {
     // Only valid before stepping: re-place the fingers q along their closing axes.
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
-      const Vec3 axis = side == 0 ? axis_W_ : Vec3(-axis_W_);
-      Pose X = X_W0_[id];
-      X.translation() += axis * q;
-      set_body_pose(id, X);
+      set_body_pose(id, finger_pose_closed_by(X_W0_[id], axis_W_, side == 0, q));
     }
   }
   void set_body_pose(int id, const Pose& X_WB) override {

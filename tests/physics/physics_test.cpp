@@ -90,6 +90,44 @@ std::vector<double> slide_at(const Engine& e, double theta, double mu, std::vect
 }
 double slide(const Engine& e, double theta, double mu, double seconds) { return slide_at(e, theta, mu, {seconds})[0]; }
 
+// A 30 mm cube of 50 g on a slab between two 10 × 20 × 40 mm box fingers on a kinematic base,
+// the base 70 mm above the TCP. Body poses, by id (fixture, cube, base, left, right): the
+// gripper's TCP at X_WT with its fingers open, 2 mm from the cube's faces when centred.
+std::vector<Pose> pinch_poses(const Pose& X_WT, const Pose& X_WO) {
+  const Pose X_TG = make_pose(Vec3(0, 0, 0.07), Vec3::Zero());
+  const Pose X_GL = make_pose(Vec3(-0.022, 0, -0.05), Vec3::Zero()), X_GR = make_pose(Vec3(0.022, 0, -0.05), Vec3::Zero());
+  return {Pose::Identity(), X_WO, X_WT * X_TG, X_WT * X_TG * X_GL, X_WT * X_TG * X_GR};
+}
+ModelDesc cube_pinch(const std::vector<Pose>& X_WB) {
+  ModelDesc d;
+  d.time_step_s = 0.001;
+  d.bodies.push_back(fixture_body());
+  d.bodies.push_back(cube_body(0.03, 0.05, X_WB[1]));
+  BodyDesc base;
+  base.name = "gripper-base";
+  base.role = BodyRole::GripperBase;
+  base.dynamic = false;
+  d.bodies.push_back(base);
+  for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
+    BodyDesc f;
+    f.name = to_string(role);
+    f.role = role;
+    f.mass_kg = 0.05;
+    f.I_Bcm = Mat3::Identity() * 1e-5;
+    d.bodies.push_back(f);
+  }
+  for (std::size_t i = 0; i < X_WB.size(); ++i) d.bodies[i].X_WB = X_WB[i];
+  d.base = 2;
+  d.finger_left = 3;
+  d.finger_right = 4;
+  d.closing_axis_B = Vec3::UnitX();
+  d.travel_m = 0.01;
+  const auto finger = box_field(Vec3(0.005, 0.01, 0.02));
+  d.contact_model = contact_model_for(d, {box_field(Vec3(0.05, 0.05, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())),
+                                          box_field(Vec3::Constant(0.015)), nullptr, finger, finger});
+  return d;
+}
+
 }  // namespace
 
 TEST_P(EnginePhysics, BoxRestsOnFixture) {
@@ -222,46 +260,13 @@ TEST_P(EnginePhysics, ItsReportedDefaultSettingsAreTheOnesItUses) {
 // body's pose and velocity, the finger positions, every contact with its force — is compared bit
 // for bit: a world's first run, its run after a different grasp, and a second world's run.
 TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
-  const Pose X_WG = make_pose(Vec3(0, 0, 0.07), Vec3::Zero());
-  auto gripper_at = [&](const Pose& X_WT, const Pose& X_WO) {
-    // 2 mm between each open finger and the cube when centred
-    const Pose X_GL = make_pose(Vec3(-0.022, 0, -0.05), Vec3::Zero()), X_GR = make_pose(Vec3(0.022, 0, -0.05), Vec3::Zero());
-    return std::vector<Pose>{Pose::Identity(), X_WO, X_WT * X_WG, X_WT * X_WG * X_GL, X_WT * X_WG * X_GR};
-  };
   const Pose X_WO = make_pose(Vec3(0, 0, 0.015), Vec3::Zero());
   // off-centre by 1 mm, so that one finger touches first and the rack works
-  const std::vector<Pose> A = gripper_at(make_pose(Vec3(0.001, 0, 0), Vec3::Zero()), X_WO);
+  const std::vector<Pose> A = pinch_poses(make_pose(Vec3(0.001, 0, 0), Vec3::Zero()), X_WO);
   // the other grasp: the gripper off-centre and turned, the cube where it was; it is not lifted,
   // so it ends with the cube on the slab at A's pose, touching where A starts touching
-  const std::vector<Pose> B = gripper_at(make_pose(Vec3(-0.0015, -0.002, 0), Vec3(0, 0, 0.1)), X_WO);
-
-  ModelDesc d;
-  d.time_step_s = 0.001;
-  d.bodies.push_back(fixture_body());
-  d.bodies.push_back(cube_body(0.03, 0.05, X_WO));
-  BodyDesc base;
-  base.name = "gripper-base";
-  base.role = BodyRole::GripperBase;
-  base.dynamic = false;
-  d.bodies.push_back(base);
-  for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
-    BodyDesc f;
-    f.name = to_string(role);
-    f.role = role;
-    f.mass_kg = 0.05;
-    f.I_Bcm = Mat3::Identity() * 1e-5;
-    d.bodies.push_back(f);
-  }
-  for (std::size_t i = 0; i < A.size(); ++i) d.bodies[i].X_WB = A[i];
-  d.base = 2;
-  d.finger_left = 3;
-  d.finger_right = 4;
-  d.closing_axis_B = Vec3::UnitX();
-  d.travel_m = 0.01;
-  const auto finger = box_field(Vec3(0.005, 0.01, 0.02));
-  d.contact_model = contact_model_for(d, {box_field(Vec3(0.05, 0.05, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())),
-                                          box_field(Vec3::Constant(0.015)), nullptr, finger, finger});
-  const std::shared_ptr<const Model> model = engine_->compile(d);
+  const std::vector<Pose> B = pinch_poses(make_pose(Vec3(-0.0015, -0.002, 0), Vec3(0, 0, 0.1)), X_WO);
+  const std::shared_ptr<const Model> model = engine_->compile(cube_pinch(A));
 
   // close for 0.07 s at 50 mm/s with 10 N, then lift at 50 mm/s for 0.06 s (or stay)
   auto run = [&](World& w, const std::vector<Pose>& X_WB, bool lift = true) {
@@ -296,6 +301,23 @@ TEST_P(EnginePhysics, ResetWorldStepsBitForBitAsANewWorld) {
   EXPECT_NE(first, other);
   EXPECT_TRUE(first == again) << "a world reset after another grasp steps differently from its first run";
   EXPECT_TRUE(first == fresh) << "a reset world steps differently from a new world of the same model";
+}
+
+TEST_P(EnginePhysics, FingerPositionPlacesBothFingersAlongTheClosingAxis) {
+  // the gripper turned 0.3 rad about z, so that its closing axis is not a world axis; each finger
+  // placed 4 mm from open moves 4 mm towards the other, turning not at all
+  const std::vector<Pose> X = pinch_poses(make_pose(Vec3(0.001, 0, 0), Vec3(0, 0, 0.3)), make_pose(Vec3(0, 0, 0.015), Vec3::Zero()));
+  const std::unique_ptr<World> w = engine_->compile(cube_pinch(X))->make_world();
+  w->reset(X);
+  w->set_finger_position(0.004);
+  const Vec3 x_W = X[2].linear() * Vec3::UnitX();  // the base's closing axis: left closes along +x
+  const Vec3 p_left = X[3].translation() + 0.004 * x_W, p_right = X[4].translation() - 0.004 * x_W;
+  EXPECT_LT((w->body_state(3).X_WB.translation() - p_left).norm(), 1e-6);
+  EXPECT_LT((w->body_state(4).X_WB.translation() - p_right).norm(), 1e-6);
+  EXPECT_LT((w->body_state(3).X_WB.linear() - X[3].linear()).norm(), 1e-6);
+  EXPECT_LT((w->body_state(4).X_WB.linear() - X[4].linear()).norm(), 1e-6);
+  EXPECT_NEAR(w->finger_position(0), 0.004, 1e-6);
+  EXPECT_NEAR(w->finger_position(1), 0.004, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, EnginePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);
