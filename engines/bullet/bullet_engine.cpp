@@ -232,7 +232,8 @@ class BulletWorld final : public World {
   }
   // From the bodies as they are now: btSliderConstraint updates its own position only while the
   // solver prepares a step (getInfo1), so it would report the position from before the last
-  // step, and after set_finger_position the one from before that.
+  // step, and after set_finger_position the one from before that. Recomputing its transforms
+  // here changes nothing the solver reads: getInfo1 recomputes them before every step.
   double finger_position(int side) const override {
     btSliderConstraint* s = slider_[side];
     s->calculateTransforms(s->getRigidBodyA().getCenterOfMassTransform(), s->getRigidBodyB().getCenterOfMassTransform());

@@ -14,6 +14,7 @@
 //   fingerforge-bench bare      the speed target's ratio: a perturbed bracket IFM grasp on ODE
 //                               against the same protocol on bare ODE with a box pinch
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -386,33 +387,32 @@ int bench_overhead(int repeats) {
 
 // Wall time and steps summed by protocol phase over a row's grasps (GraspRecord::phase_cost).
 struct PhaseTotals {
-  double ms[kGraspPhases] = {};
-  long steps[kGraspPhases] = {};
+  std::array<PhaseCost, kGraspPhases> sum{};
   int grasps = 0;
-  void add(const double* phase_ms, const long* phase_steps) {
+  void add(const std::array<PhaseCost, kGraspPhases>& grasp) {
     for (int k = 0; k < kGraspPhases; ++k) {
-      ms[k] += phase_ms[k];
-      steps[k] += phase_steps[k];
+      sum[k].wall_ms += grasp[k].wall_ms;
+      sum[k].steps += grasp[k].steps;
     }
     ++grasps;
   }
-  void add(const GraspRecord& r) {
-    double m[kGraspPhases];
-    long st[kGraspPhases];
-    for (int k = 0; k < kGraspPhases; ++k) {
-      m[k] = r.phase_cost[k].wall_ms;
-      st[k] = r.phase_cost[k].steps;
-    }
-    add(m, st);
-  }
   // place in ms per grasp (it has no steps), the stepped phases in µs per step and steps per grasp
   void print(const char* label) const {
-    std::printf("%-34s %8.2f", label, ms[0] / grasps);
+    std::printf("%-34s %8.2f", label, sum[0].wall_ms / grasps);
     for (int k = 1; k < kGraspPhases; ++k)
-      std::printf(" %7.1f (%4ld)", steps[k] ? 1e3 * ms[k] / static_cast<double>(steps[k]) : 0.0, steps[k] / grasps);
+      std::printf(" %7.1f (%4ld)", sum[k].steps ? 1e3 * sum[k].wall_ms / static_cast<double>(sum[k].steps) : 0.0,
+                  sum[k].steps / grasps);
     std::printf("\n");
   }
 };
+
+// The bare row's phase timers in the framework's form (bare_ode.cpp uses no fingerforge type).
+std::array<PhaseCost, kGraspPhases> phase_costs(const bench::BareGrasp& b) {
+  static_assert(std::size(bench::BareGrasp{}.phase_ms) == kGraspPhases, "the bare row times the framework's phases");
+  std::array<PhaseCost, kGraspPhases> c{};
+  for (int k = 0; k < kGraspPhases; ++k) c[k] = {b.phase_steps[k], b.phase_ms[k]};
+  return c;
+}
 
 // Side by side in one process, alternating so that a load change hits both: n grasps of the
 // protocol on bare ODE (bare_ode.cpp) and n perturbed bracket grasps with IFM fingers on the
@@ -477,14 +477,14 @@ int bench_bare(int n) {
     bare.push_back(b.wall_ms);
     bare_steps = b.steps;
     lifted = b.object_lifted_m;
-    bare_phases.add(b.phase_ms, b.phase_steps);
+    bare_phases.add(phase_costs(b));
     for (PinchRow& row : pinch_rows) {
       row.last = row.sim.run(pinch.X_OT_nominal);
       row.wall.push_back(row.last.wall_ms);
     }
-    pinch_phases.add(pinch_rows[0].last);
+    pinch_phases.add(pinch_rows[0].last.phase_cost);
     const GraspRecord r = sim.run(grasps[i].X_OT);
-    framework_phases.add(r);
+    framework_phases.add(r.phase_cost);
     framework.push_back(r.wall_ms);
     framework_steps += r.steps;
     for (Variant& v : variants) {

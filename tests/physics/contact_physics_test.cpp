@@ -64,14 +64,13 @@ double peg_offset_after_grasp_mm(const GraspSimulator& sim, const Scenario& s) {
 
 TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
   test::TempDir dir;
-  const double theta = kGrooveTheta;
   const FingerPair vv = v_groove_fingers(dir);
   for (double mu : {0.4, 0.8}) {
     SCOPED_TRACE(mu);
     Scenario s = load_scenario(test::scenario("peg"));
     s.material.mu_finger_object = mu;
     const double y_mm = peg_offset_after_grasp_mm(simulator(s, vv), s);
-    if (std::tan(theta) > mu) {
+    if (std::tan(kGrooveTheta) > mu) {
       EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
     } else {
       EXPECT_NEAR(y_mm, 3.0, 0.3) << "the peg is wedged: friction holds it where it first touched";
