@@ -368,6 +368,7 @@ class BulletWorld final : public World {
   // fingers jitters: a U-channel wall lost and regained contact with a finger step to step.
   static constexpr double kWarmStartMatch_m = 0.0001;
   static constexpr double kNoRollingFriction_m = 1e-12;
+  static constexpr double kSlip_m_s = 1e-4;  // a point slower than this sticks
   void inject_contacts() {
     points_.clear();
     if (!query_) return;
@@ -439,7 +440,19 @@ class BulletWorld final : public World {
     pt.m_positionWorldOnB = on_B;
     pt.m_combinedFriction = desc_.mu_between(p.body_a, p.body_b);
     pt.m_combinedRestitution = desc_.material.restitution;
-    btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
+    // Bullet bounds each friction direction alone (a pyramid): a point that slips gets its first
+    // direction along its slip, so that its friction is μN against the slip, not up to √2 μN
+    // across both (a ring contact spinning got 4/π of Coulomb's torsion); a point that sticks
+    // keeps the plane's fixed directions.
+    const btVector3 v = A.getVelocityInLocalPoint(on_A - A.getCenterOfMassPosition()) -
+                        B.getVelocityInLocalPoint(on_B - B.getCenterOfMassPosition());
+    const btVector3 v_t = v - n * n.dot(v);
+    if (v_t.length() > kSlip_m_s) {
+      pt.m_lateralFrictionDir1 = v_t.normalized();
+      pt.m_lateralFrictionDir2 = n.cross(pt.m_lateralFrictionDir1);
+    } else {
+      btPlaneSpace1(n, pt.m_lateralFrictionDir1, pt.m_lateralFrictionDir2);
+    }
     pt.m_contactPointFlags |= BT_CONTACT_FLAG_LATERAL_FRICTION_INITIALIZED;
     if (twist_m > 0) {
       // Bullet's spinning friction bounds a point's twist impulse by this length times its normal
@@ -473,8 +486,10 @@ class BulletWorld final : public World {
     }
     if (near && near->m_normalWorldOnB.dot(n) > 0.999) {  // the same contact, facing the same way
       pt.m_appliedImpulse = near->m_appliedImpulse;
-      pt.m_appliedImpulseLateral1 = near->m_appliedImpulseLateral1;
-      pt.m_appliedImpulseLateral2 = near->m_appliedImpulseLateral2;
+      // the friction impulse warm-started in this point's directions
+      const btVector3 f = near->m_lateralFrictionDir1 * near->m_appliedImpulseLateral1 + near->m_lateralFrictionDir2 * near->m_appliedImpulseLateral2;
+      pt.m_appliedImpulseLateral1 = f.dot(pt.m_lateralFrictionDir1);
+      pt.m_appliedImpulseLateral2 = f.dot(pt.m_lateralFrictionDir2);
     }
     return pt;
   }

@@ -1,6 +1,7 @@
 // The ODE engine. Contacts come from core (sdk/contact.hpp): before each step the world asks
-// its ContactQuery for the manifold of every touching pair and makes each point a contact joint,
-// a dContactApprox1 friction pyramid with μ as a coefficient. ODE's own collision (geoms,
+// its ContactQuery for the manifold of every touching pair and makes each point a contact joint
+// with Coulomb friction bounds (step()); where a pair's points form a patch, the patch carries
+// their friction as one joint and a torsion motor (make_patches). ODE's own collision (geoms,
 // spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
 // and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
 // global random generator, which would make results depend on the thread schedule.
@@ -10,6 +11,7 @@
 #include <cstdio>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -34,6 +36,7 @@ struct Settings {
   double surface_layer_m;
   double contact_tracking_m;  // ContactQuery::find_tracked's tolerance (0: found every step)
   int coulomb_solves;         // at most this many solves of a step with contacts (1: no re-solve)
+  double patch_angle_rad;     // friction per patch of points whose normals lie within this (0: per point)
 };
 
 const std::vector<SettingSpec<Settings>>& settings_table() {
@@ -43,7 +46,8 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"contact_erp", "0.2", 0, 1, 1, &Settings::contact_erp},
                                          {"contact_cfm", "1e-6", 0, 1, 1, &Settings::contact_cfm},
                                          {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m},
-                                         {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves}};
+                                         {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
+                                         {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad}};
     add_shared_settings(t);
     return t;
   }();
@@ -190,7 +194,8 @@ class OdeWorld final : public World {
   // taken again from the same state with the bounds set from the normal forces just solved
   // (at most `coulomb_solves` solves, default 4; a held part needs one, a wedge closing two to
   // four). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
-  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default.
+  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default. Friction
+  // is carried per patch where a pair's points form one (make_patches), per point elsewhere.
   void step() override {
     if (desc_.base >= 0) drive_fingers();
     collide();
@@ -201,8 +206,10 @@ class OdeWorld final : public World {
     }
     save_state();
     warm_bounds();
+    make_patches();
     for (int pass = 0;; ++pass) {
       for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
+      for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
       dWorldStep(world_, desc_.time_step_s);
       read_forces();
       dJointGroupEmpty(contact_group_);
@@ -319,7 +326,7 @@ class OdeWorld final : public World {
       ct.geom.normal[a] = p.n_W[a];  // ODE: the normal points into body 1 from body 2, as ours
     }
     ct.geom.depth = p.depth_m;
-    const bool pyramid = bound_N_[i] < 0;
+    const bool pyramid = role_[i] == kOwn && bound_N_[i] < 0;
     ct.surface.mode = (pyramid ? dContactApprox1 : 0) | dContactSoftERP | dContactSoftCFM;
     if (desc_.material.restitution > 0) {
       ct.surface.mode |= dContactBounce;
@@ -327,6 +334,11 @@ class OdeWorld final : public World {
       ct.surface.bounce_vel = 0.01;
     }
     ct.surface.mu = pyramid ? desc_.mu_between(p.body_a, p.body_b) : bound_N_[i];  // a coefficient, or a force limit (N)
+    if (role_[i] == kNoFriction) ct.surface.mu = 0;  // ODE makes it a single (normal) row
+    if (role_[i] == kOwn) {  // the friction box's first axis (aim_point)
+      for (int a = 0; a < 3; ++a) ct.fdir1[a] = dir1_[i][a];
+      ct.surface.mode |= dContactFDir1;
+    }
     ct.surface.soft_erp = set_.contact_erp;
     ct.surface.soft_cfm = set_.contact_cfm;
     dJointID j = dJointCreateContact(world_, contact_group_, &ct);
@@ -337,41 +349,69 @@ class OdeWorld final : public World {
   }
 
   void read_forces() {
-    for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i)
+    raw_fn_.assign(contacts_.size(), 0.0);
+    for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i) {
       contacts_[i].f_a_W = jointed_[i] ? Vec3((reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]))
                                        : Vec3(Vec3::Zero());
+      raw_fn_[i] = contacts_[i].f_a_W.dot(points_[i].n_W);
+    }
+    read_patch_forces();
   }
 
-  // Coulomb's law at every contact of the step just solved, in ODE's friction pyramid (both
-  // tangent directions of dPlaneSpace bounded by μ·N): no friction above μ·N, and a point that
-  // slips (relative tangential speed above kSlip_m_s) has friction at μ·N. Within kTol·μ·N +
-  // kTolAbs_N; otherwise the bounds become μ times the normal forces just solved. (The normal
-  // forces move with the bounds, so this fixed point is approached, not reached: at 2 % an
-  // eighth of a bracket grasp's steps used all four solves, at 10 % one in sixteen, and the
-  // wedged peg's error was a bound at 40 % of μN.)
+  // Coulomb's law at every contact of the step just solved: no friction above μ·N, and a point
+  // that slips (relative tangential speed above kSlip_m_s) has friction at μ·N. Within
+  // kTol·μ·N + kTolAbs_N; otherwise the bounds become μ times the normal forces just solved.
+  // (The normal forces move with the bounds, so this fixed point is approached, not reached: at
+  // 2 % an eighth of a bracket grasp's steps used all four solves, at 10 % one in sixteen, and
+  // the wedged peg's error was a bound at 40 % of μN.) ODE bounds each of a contact's two
+  // friction directions alone, a pyramid. Its first axis follows the point's slip (aim_point), so
+  // a slipping point's friction is μ·N against its slip as Coulomb's law says; with fixed axes a
+  // point slipping across both got up to √2 μN, and a ring contact spinning in the fingers 4/π of
+  // its torsion (ContactPhysics.TorsionalFriction…). A sticking point keeps its axes: where
+  // it holds, the pyramid's corners let it hold up to √2 μN diagonally.
   static constexpr double kTol = 0.1, kTolAbs_N = 1e-3, kSlip_m_s = 1e-4;
+  static constexpr double kTolArm_m = 1e-3;  // the torsion's absolute tolerance: kTolAbs_N at 1 mm
   bool coulomb_holds() {
     bool holds = true;
+    for (std::size_t k = 0; k < patches_.size(); ++k)
+      if (!patch_holds(k)) holds = false;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (!jointed_[i]) continue;
+      if (role_[i] != kOwn) continue;  // patch_holds
       const ContactPoint& p = points_[i];
       const Vec3 f = contacts_[i].f_a_W;
-      const double fn = std::max(0.0, f.dot(p.n_W));
-      const double cap = desc_.mu_between(p.body_a, p.body_b) * fn;
-      dVector3 n{p.n_W.x(), p.n_W.y(), p.n_W.z()}, d1, d2;
-      dPlaneSpace(n, d1, d2);
-      const double ft = std::max(std::abs(f.x() * d1[0] + f.y() * d1[1] + f.z() * d1[2]),
-                                 std::abs(f.x() * d2[0] + f.y() * d2[1] + f.z() * d2[2]));
+      const double cap = desc_.mu_between(p.body_a, p.body_b) * std::max(0.0, raw_fn_[i]);
+      const double ft = friction_box_load(f, dir1_[i], p.n_W);
       const double slack = kTol * cap + kTolAbs_N;
+      const Vec3 v = slip_velocity(p);
       bool off = ft > cap + slack;
-      if (!off && ft < cap - slack) {
-        const Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
-        off = (v - v.dot(p.n_W) * p.n_W).norm() > kSlip_m_s;
-      }
+      if (!off && ft < cap - slack) off = v.norm() > kSlip_m_s;
       if (off) holds = false;
+      aim_point(i, v);
       bound_N_[i] = cap;
     }
     return holds;
+  }
+  // Body a's tangential velocity on b at a point.
+  Vec3 slip_velocity(const ContactPoint& p) const {
+    const Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
+    return v - v.dot(p.n_W) * p.n_W;
+  }
+  // The larger of a friction force's components along a box's two axes (d1, n × d1).
+  static double friction_box_load(const Vec3& f, const Vec3& d1, const Vec3& n) {
+    return std::max(std::abs(f.dot(d1)), std::abs(f.dot(n.cross(d1))));
+  }
+  // A point's friction axes in the next solve: the first along its slip, kept while it sticks.
+  void aim_point(std::size_t i, const Vec3& slip) {
+    const Vec3& n = points_[i].n_W;
+    if (slip.norm() > kSlip_m_s) dir1_[i] = slip;
+    dir1_[i] = (dir1_[i] - dir1_[i].dot(n) * n).normalized();
+  }
+  Vec3 angular_velocity(int id) const {
+    dBodyID b = id < 0 ? nullptr : bodies_[id];
+    if (!b) return Vec3::Zero();
+    const dReal* w = dBodyGetAngularVel(b);
+    return Vec3(w[0], w[1], w[2]);
   }
   Vec3 point_velocity(int id, const Vec3& p_W) const {
     dBodyID b = id < 0 ? nullptr : bodies_[id];
@@ -379,6 +419,208 @@ class OdeWorld final : public World {
     dVector3 v;
     dBodyGetPointVel(b, p_W.x(), p_W.y(), p_W.z(), v);
     return Vec3(v[0], v[1], v[2]);
+  }
+
+  // Friction per patch (`friction_patch_deg`, default 15°). A pair's points whose normals lie
+  // within that angle of the first one's form a patch. While every point of a patch has a bound
+  // from the step before (and it has three or more), its points take only their normal rows,
+  // and the patch's friction is one contact joint at its centre of pressure (weighted by those
+  // bounds; ODE's contact joint always has a normal row, made inert here by a huge CFM) and an
+  // angular motor about its normal. Three rows per point become one, plus four per patch: a pinch
+  // held on 8 points per finger has an LCP of 36 rows instead of 60, and the direct solver's
+  // cost grows with the cube of the rows.
+  //
+  // Its friction is a soft finger's (an elliptic limit surface). With F = μ Σ N_i and
+  // T = μ Σ N_i d_i (d_i: point i's distance from the centre across the normal), a patch that
+  // slips with velocity v at its centre and spin ω about its normal has the friction F² |v| / D
+  // against v and the torsion T² |ω| / D against ω, D = √(F² |v|² + T² ω²): maximum dissipation
+  // on (f/F)² + (τ/T)² = 1, so a pure slide has F, a pure spin about the centre T, and a spin about
+  // another point less of each. That is what the bounds are while it slips, the friction's first
+  // axis along the slip; a patch that sticks has the box F (each axis), T (as a point's pyramid,
+  // the box may hold up to √2 and both at once). The solve is checked against that, and taken
+  // again with the bounds of the motion it made, as for points (patch_holds).
+  static constexpr int kOwn = -1, kNoFriction = -2;
+  static constexpr double kInertCfm = 1e3;
+  struct Patch {
+    std::size_t first, count;  // its points: members_[first, first + count)
+    Vec3 p_W, n_W;             // centre of pressure, unit normal
+    double F_N = 0, T_N_m = 0;  // its capacities μ Σ N_i, μ Σ N_i d_i
+    Vec3 dir_W;                 // the friction's first axis (the second: n × it)
+    double friction_N = 0, torsion_N_m = 0;  // the next solve's bounds
+    Vec3 f_t_W = Vec3::Zero();  // solved: friction on a from b at p_W
+    double tau_N_m = 0;         // solved: torsion on a from b about n_W
+    bool reversed = false;      // ODE swapped its bodies (a was the world)
+  };
+  static Vec3 plane_axis(const Vec3& n_W) {
+    dVector3 n{n_W.x(), n_W.y(), n_W.z()}, d1, d2;
+    dPlaneSpace(n, d1, d2);
+    return Vec3(d1[0], d1[1], d1[2]);
+  }
+  void make_patches() {
+    patches_.clear();
+    members_.clear();
+    role_.assign(points_.size(), kOwn);
+    dir1_.resize(points_.size());
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      dir1_[i] = plane_axis(points_[i].n_W);
+      aim_point(i, slip_velocity(points_[i]));
+    }
+    if (set_.patch_angle_rad <= 0) return;
+    const double cos_max = std::cos(set_.patch_angle_rad);
+    used_.assign(points_.size(), 0);
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (used_[i]) continue;
+      const ContactPoint& seed = points_[i];
+      const std::size_t first = members_.size();
+      bool warm = true;
+      for (std::size_t j = i; j < points_.size() && points_[j].body_a == seed.body_a && points_[j].body_b == seed.body_b; ++j)
+        if (!used_[j] && points_[j].n_W.dot(seed.n_W) >= cos_max) {
+          used_[j] = 1;
+          members_.push_back(j);
+          if (bound_N_[j] < 0) warm = false;
+        }
+      const std::size_t count = members_.size() - first;
+      if (!warm || count < 3) {  // a new point, or too few points to gain rows: friction per point
+        members_.resize(first);
+        continue;
+      }
+      Patch k;
+      k.first = first;
+      k.count = count;
+      k.p_W = k.n_W = Vec3::Zero();
+      double w_sum = 0;
+      for (std::size_t m = first; m < first + count; ++m) {
+        const ContactPoint& q = points_[members_[m]];
+        const double w = bound_N_[members_[m]] + 1e-9;  // + ε: a patch without load is centred
+        k.p_W += w * q.p_W;
+        k.n_W += w * q.n_W;
+        w_sum += w;
+        role_[members_[m]] = kNoFriction;
+      }
+      k.p_W /= w_sum;
+      k.n_W.normalize();
+      k.dir_W = plane_axis(k.n_W);
+      set_capacity(k);
+      aim(k);
+      patches_.push_back(k);
+    }
+    patch_fb_.assign(2 * patches_.size(), dJointFeedback{});
+  }
+  double arm(const Patch& k, std::size_t j) const {
+    const Vec3 r = points_[j].p_W - k.p_W;
+    return (r - r.dot(k.n_W) * k.n_W).norm();
+  }
+  void set_capacity(Patch& k) {
+    k.F_N = k.T_N_m = 0;
+    for (std::size_t m = k.first; m < k.first + k.count; ++m) {
+      const std::size_t j = members_[m];
+      k.F_N += bound_N_[j];
+      k.T_N_m += bound_N_[j] * arm(k, j);
+    }
+  }
+  // The next solve's axes and bounds for the patch's motion now (body a's on b at its centre:
+  // tangential velocity v, spin w about the normal): the soft finger's friction of that slip,
+  // or, sticking, the box of the capacities. Returns whether it slips.
+  bool aim(Patch& k) {
+    const ContactPoint& p = points_[members_[k.first]];
+    Vec3 v = point_velocity(p.body_a, k.p_W) - point_velocity(p.body_b, k.p_W);
+    v -= v.dot(k.n_W) * k.n_W;
+    const double w = (angular_velocity(p.body_a) - angular_velocity(p.body_b)).dot(k.n_W);
+    const bool slips = v.norm() > kSlip_m_s || (k.F_N > 0 && std::abs(w) * k.T_N_m / k.F_N > kSlip_m_s);
+    if (slips && v.norm() > kSlip_m_s) k.dir_W = v;
+    k.dir_W = (k.dir_W - k.dir_W.dot(k.n_W) * k.n_W).normalized();
+    k.friction_N = k.F_N;
+    k.torsion_N_m = k.T_N_m;
+    const double D = std::sqrt(k.F_N * k.F_N * v.squaredNorm() + k.T_N_m * k.T_N_m * w * w);
+    if (slips && D > 0) {
+      k.friction_N = k.F_N * k.F_N * v.norm() / D;
+      k.torsion_N_m = k.T_N_m * k.T_N_m * std::abs(w) / D;
+    }
+    return slips;
+  }
+  void add_patch_joints(std::size_t i) {
+    Patch& k = patches_[i];
+    patch_fb_[2 * i] = patch_fb_[2 * i + 1] = dJointFeedback{};
+    const ContactPoint& p = points_[members_[k.first]];
+    dBodyID b1 = p.body_a < 0 ? nullptr : bodies_[p.body_a], b2 = p.body_b < 0 ? nullptr : bodies_[p.body_b];
+    const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
+    if (!dyn1 && !dyn2) return;
+    k.reversed = b1 == nullptr;
+    if (k.friction_N > 0) {
+      dContact ct{};
+      for (int a = 0; a < 3; ++a) {
+        ct.geom.pos[a] = k.p_W[a];
+        ct.geom.normal[a] = k.n_W[a];
+        ct.fdir1[a] = k.dir_W[a];
+      }
+      ct.geom.depth = 0;
+      ct.surface.mode = dContactSoftCFM | dContactFDir1;
+      ct.surface.soft_cfm = kInertCfm;
+      ct.surface.mu = k.friction_N;
+      dJointID j = dJointCreateContact(world_, contact_group_, &ct);
+      dJointAttach(j, b1, b2);
+      dJointSetFeedback(j, &patch_fb_[2 * i]);
+    }
+    if (k.torsion_N_m > 0) {
+      dJointID t = dJointCreateAMotor(world_, contact_group_);
+      dJointAttach(t, b1, b2);
+      dJointSetAMotorMode(t, dAMotorUser);
+      dJointSetAMotorNumAxes(t, 1);
+      dJointSetAMotorAxis(t, 0, 0, k.n_W.x(), k.n_W.y(), k.n_W.z());
+      dJointSetAMotorParam(t, dParamVel, 0);
+      dJointSetAMotorParam(t, dParamFMax, k.torsion_N_m);
+      dJointSetFeedback(t, &patch_fb_[2 * i + 1]);
+    }
+  }
+  // A patch's solved friction and torsion, and their share at each of its points as reported
+  // (contacts()): the friction in proportion to the points' normal forces, the torsion as
+  // forces across the arms in proportion to N_i r_i, so that the points' forces add up to the
+  // patch's force and, about its centre, to its torsion.
+  void read_patch_forces() {
+    for (std::size_t i = 0; i < patches_.size(); ++i) {
+      Patch& k = patches_[i];
+      const double s = k.reversed ? -1.0 : 1.0;
+      const dJointFeedback &ff = patch_fb_[2 * i], &ft = patch_fb_[2 * i + 1];
+      const Vec3 f = s * Vec3(ff.f1[0], ff.f1[1], ff.f1[2]);
+      k.f_t_W = f - f.dot(k.n_W) * k.n_W;
+      k.tau_N_m = s * k.n_W.dot(Vec3(ft.t1[0], ft.t1[1], ft.t1[2]));
+      double n_sum = 0, nd2_sum = 0;
+      for (std::size_t m = k.first; m < k.first + k.count; ++m) {
+        const std::size_t j = members_[m];
+        const double fn = std::max(0.0, raw_fn_[j]);
+        n_sum += fn;
+        nd2_sum += fn * arm(k, j) * arm(k, j);
+      }
+      if (n_sum <= 0) continue;
+      for (std::size_t m = k.first; m < k.first + k.count; ++m) {
+        const std::size_t j = members_[m];
+        const double fn = std::max(0.0, raw_fn_[j]);
+        Vec3 r = points_[j].p_W - k.p_W;
+        r -= r.dot(k.n_W) * k.n_W;
+        contacts_[j].f_a_W += fn / n_sum * k.f_t_W;
+        if (nd2_sum > 0) contacts_[j].f_a_W += k.tau_N_m * fn / nd2_sum * k.n_W.cross(r);
+      }
+    }
+  }
+  // Coulomb's law for a patch, from the normal forces just solved: no friction component above
+  // the bounds its motion now calls for (aim), and, slipping, friction and torsion at them.
+  // Within kTol of its capacities; the next solve, if any, has those bounds.
+  bool patch_holds(std::size_t i) {
+    Patch& k = patches_[i];
+    const ContactPoint& p = points_[members_[k.first]];
+    if (!jointed_[members_[k.first]]) return true;
+    const double mu = desc_.mu_between(p.body_a, p.body_b);
+    for (std::size_t m = k.first; m < k.first + k.count; ++m) {
+      const std::size_t j = members_[m];
+      bound_N_[j] = mu * std::max(0.0, raw_fn_[j]);
+    }
+    set_capacity(k);
+    const double load = friction_box_load(k.f_t_W, k.dir_W, k.n_W), tau = std::abs(k.tau_N_m);  // in the solve's axes
+    const bool slips = aim(k);
+    const double slack_f = kTol * k.F_N + kTolAbs_N, slack_t = kTol * k.T_N_m + kTolAbs_N * kTolArm_m;
+    bool off = load > k.friction_N + slack_f || tau > k.torsion_N_m + slack_t;
+    if (slips) off = off || std::abs(k.f_t_W.norm() - k.friction_N) > slack_f || std::abs(tau - k.torsion_N_m) > slack_t;
+    return !off;
   }
 
   // The bodies' state before a step, to take it again.
@@ -438,7 +680,7 @@ class OdeWorld final : public World {
       const ContactPoint& p = points_[i];
       if (!jointed_[i]) continue;
       const Vec3 p_A = point_in_a(p);
-      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, contacts_[i].f_a_W.dot(p.n_W))});
+      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, raw_fn_[i])});
     }
   }
 
@@ -462,6 +704,13 @@ class OdeWorld final : public World {
   std::vector<bool> jointed_;    // the point became a joint (one of its bodies moves)
   std::vector<double> bound_N_;  // per point: friction force bound, < 0 for ODE's own pyramid
   std::vector<SavedBody> saved_;
+  std::vector<Patch> patches_;
+  std::vector<std::size_t> members_;      // the patches' points, patch after patch
+  std::vector<int> role_;                 // per point: kOwn (friction of its own) or kNoFriction (a patch's)
+  std::vector<char> used_;                // make_patches' scratch
+  std::vector<Vec3> dir1_;                // per point: its friction box's first axis
+  std::vector<double> raw_fn_;            // per point: its solved normal force (before the patch's share)
+  std::vector<dJointFeedback> patch_fb_;  // per patch: its friction joint's, its torsion motor's
   struct Remembered {
     int a, b;
     Vec3 p_A;

@@ -62,14 +62,15 @@ double peg_offset_after_grasp_mm(const GraspSimulator& sim, const Scenario& s) {
 }
 }  // namespace
 
-TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
+namespace {
+void check_v_groove(const Engine& engine, const std::map<std::string, std::string>& settings) {
   test::TempDir dir;
   const FingerPair vv = v_groove_fingers(dir);
   for (double mu : {0.4, 0.8}) {
     SCOPED_TRACE(mu);
     Scenario s = load_scenario(test::scenario("peg"));
     s.material.mu_finger_object = mu;
-    const double y_mm = peg_offset_after_grasp_mm(simulator(s, vv), s);
+    const double y_mm = peg_offset_after_grasp_mm(GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, vv)), settings), s);
     if (std::tan(kGrooveTheta) > mu) {
       EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
     } else {
@@ -77,6 +78,9 @@ TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) {
     }
   }
 }
+}  // namespace
+
+TEST_P(ContactPhysics, VGrooveCentresThePegIffTheFlankIsSteeperThanFriction) { check_v_groove(*engine_, {}); }
 
 // ODE's direct solver bounds friction by μ times each contact's normal force in the problem
 // without friction; in a wedge friction itself raises the normal forces, so that bound is too
@@ -101,7 +105,8 @@ TEST(OdeCoulombSolves, OneSolvePerStepLetsTheWedgedPegSlide) {
 // faces are tilted against it by 0°, 4° and 8° about the approach axis and about the jaw axis.
 // At F = 2 N and μ = 0.4 the friction capacity 2μF = 1.6 N is over three times the weight
 // 0.49 N: held, slipping at most 1 mm, at every tilt. At μ = 0.05 (2μF = 0.2 N < mg) it drops.
-TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
+namespace {
+void check_thin_wall(const Engine& engine, const std::map<std::string, std::string>& settings, bool slow) {
   test::TempDir dir;
   Scenario s = load_scenario(test::scenario("peg"));
   const TriMesh wall = scad_solid(dir, "wall", "translate([-1,-20,0]) cube([2,40,40]);");
@@ -111,11 +116,11 @@ TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
   s.gripper.force_N = 2.0;
   s.material.mu_finger_object = 0.4;
   FingerPair flat = base_fingers(s);
-  const bool slow = engine_has("compliant-contact");
+  auto simulator = [&] { return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, flat)), settings); };
   std::vector<Vec3> tilts{Vec3::Zero(), Vec3(0, 0, 4 * kDeg), Vec3(0, 0, 8 * kDeg), Vec3(0, 4 * kDeg, 0), Vec3(0, 8 * kDeg, 0)};
   if (slow) tilts = {Vec3::Zero(), Vec3(0, 0, 8 * kDeg), Vec3(0, 8 * kDeg, 0)};  // seconds per grasp: the extremes
   {
-    const GraspSimulator sim = simulator(s, flat);
+    const GraspSimulator sim = simulator();
     for (const Vec3& w : tilts) {
       SCOPED_TRACE(w.transpose() / kDeg);
       const GraspRecord r = sim.run(s.X_OT_nominal * offset_pose(Vec3::Zero(), w));
@@ -124,9 +129,14 @@ TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
     }
   }
   s.material.mu_finger_object = 0.05;
-  const GraspRecord r = simulator(s, flat).run(s.X_OT_nominal);
+  const GraspRecord r = simulator().run(s.X_OT_nominal);
   EXPECT_EQ(r.outcome, Outcome::Failure);
   EXPECT_EQ(r.reason_class(), reason::kDropped) << r.reason;
+}
+}  // namespace
+
+TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
+  check_thin_wall(*engine_, {}, engine_has("compliant-contact"));
 }
 
 // A peg lying in a finger's half-cylinder groove of its own radius (a zero-clearance imprint),
@@ -179,3 +189,113 @@ TEST_P(ContactPhysics, ImprintAtRestReturnsThePressingForce) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, ContactPhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);
+
+// Torsional friction. A flywheel (0.2 kg, 1e-4 kg·m² about its axis; no gravity) is pinched on
+// its flat faces by two tube-tipped fingers (a ring contact, R 9.5–10 mm: every point of it
+// R̄ = 9.75 mm from the axis) with F = 2 N each, then the gripper turns about the jaw axis. By
+// Coulomb's law each ring passes at most μ F R̄ of torque (μ 0.4: 7.8 mN·m), so
+//  - turned at a constant 20 rad/s the flywheel slips in the fingers and spins up at
+//    α = 2 μ F R̄ / I = 156 rad/s², to 7.8 rad/s after 50 ms;
+//  - turned with an angular acceleration of α/2 it sticks: it turns with the fingers.
+// (A friction bounded per tangent direction, a pyramid, would spin it up at 4/π of α: both
+// components of each point's friction at their bound as it slips along the ring.)
+namespace {
+struct FlywheelPinch {
+  static constexpr double kMu = 0.4, kForce_N = 2, kI_kg_m2 = 1e-4, kR_m = 0.00975;
+  static constexpr double kAlpha = 2 * kMu * kForce_N * kR_m / kI_kg_m2;  // rad/s², slipping
+  ModelDesc d;
+  std::vector<Pose> X_WB;
+  explicit FlywheelPinch(const test::TempDir& dir) {
+    const TriMesh wheel = scad_solid(dir, "wheel", "rotate([0,90,0]) cylinder(r=15, h=10, center=true, $fn=120);");
+    const TriMesh tube = scad_solid(dir, "tube",
+                                    "rotate([0,90,0]) difference() { cylinder(r=10, h=20, center=true, $fn=120);"
+                                    " cylinder(r=9.5, h=22, center=true, $fn=120); }");
+    d.time_step_s = 0.001;
+    d.gravity_W = Vec3::Zero();
+    d.material = {kMu, kMu, kMu, 0};
+    // the wheel's centre on the jaw axis (world x), the base 70 mm above, the tubes' ends 1 mm
+    // off the wheel's faces
+    X_WB = {Pose::Identity(), make_pose(Vec3(0, 0, 0.07), Vec3::Zero()), make_pose(Vec3(-0.016, 0, 0), Vec3::Zero()),
+            make_pose(Vec3(0.016, 0, 0), Vec3::Zero())};
+    BodyDesc o;
+    o.name = "flywheel";
+    o.role = BodyRole::Object;
+    o.mass_kg = 0.2;
+    o.I_Bcm = Vec3(kI_kg_m2, 0.6 * kI_kg_m2, 0.6 * kI_kg_m2).asDiagonal();
+    d.bodies.push_back(o);
+    BodyDesc base;
+    base.name = "gripper-base";
+    base.role = BodyRole::GripperBase;
+    base.dynamic = false;
+    d.bodies.push_back(base);
+    for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
+      BodyDesc f;
+      f.name = to_string(role);
+      f.role = role;
+      f.mass_kg = 0.05;
+      f.I_Bcm = Mat3::Identity() * 1e-5;
+      d.bodies.push_back(f);
+    }
+    for (std::size_t i = 0; i < X_WB.size(); ++i) d.bodies[i].X_WB = X_WB[i];
+    d.base = 1;
+    d.finger_left = 2;
+    d.finger_right = 3;
+    d.closing_axis_B = Vec3::UnitX();
+    d.travel_m = 0.01;
+    const auto finger = cached_solid_field(tube, FieldSettings{});
+    d.contact_model = contact_model_for(d, {cached_solid_field(wheel, FieldSettings{}), nullptr, finger, finger});
+  }
+  // The flywheel's spin about the jaw axis (rad/s) after 50 ms of the gripper turning at
+  // ω(t) = w0 + a·t, and the gripper's.
+  std::pair<double, double> spin_after_turning(const Engine& e, double w0, double a,
+                                              const std::map<std::string, std::string>& settings = {}) const {
+    ModelDesc with = d;
+    with.settings = settings;
+    auto w = e.build(with);
+    w->set_finger_motor(0.05, kForce_N);
+    for (int i = 0; i < 100; ++i) w->step();  // closed and pressing
+    double omega = w0;
+    for (int i = 0; i < 50; ++i) {
+      omega = w0 + a * (i + 1) * d.time_step_s;
+      const Vec3 w_W = omega * Vec3::UnitX(), p_base = w->body_state(1).X_WB.translation();
+      w->set_base_velocity(w_W.cross(p_base), w_W);  // about the jaw axis, the world's x
+      w->step();
+    }
+    return {w->body_state(0).w_WB.x(), omega};
+  }
+};
+
+// Slipping within 10 %: the solvers' own tolerance on Coulomb's law (ODE re-solves a step while
+// a contact's friction is more than 10 % off μN), the ring's width (9.5–10 mm) within 3 %.
+void check_flywheel(const Engine& engine, const std::map<std::string, std::string>& settings) {
+  test::TempDir dir;
+  const FlywheelPinch fp(dir);
+  const auto [slipping, w_fingers] = fp.spin_after_turning(engine, 20, 0, settings);
+  EXPECT_NEAR(slipping, fp.kAlpha * 0.05, 0.1 * fp.kAlpha * 0.05) << "fingers at " << w_fingers << " rad/s";
+  const auto [sticking, w_turned] = fp.spin_after_turning(engine, 0, fp.kAlpha / 2, settings);
+  EXPECT_NEAR(sticking, w_turned, 0.05 * w_turned) << "below the ring's torque limit the flywheel turns with the fingers";
+}
+}  // namespace
+
+TEST_P(ContactPhysics, TorsionalFrictionOfARingContactSpinsAFlywheelAtTwoMuFROverI) { check_flywheel(*engine_, {}); }
+
+// ODE's friction per patch (`friction_patch_deg`, a speed setting, off by default: docs/engines.md)
+// carries a patch's friction as one joint and a torsion motor, a soft finger's limit surface in
+// place of the points' own friction. The mechanics above must hold with it too: the flywheel's
+// torsion, the V-groove's wedge, the thin wall's hold and drop.
+TEST(OdeFrictionPatches, TheAnalyticContactCasesHoldWithFrictionPerPatch) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const std::map<std::string, std::string> patches{{"friction_patch_deg", "15"}};
+  {
+    SCOPED_TRACE("flywheel");
+    check_flywheel(*engine, patches);
+  }
+  {
+    SCOPED_TRACE("V-groove");
+    check_v_groove(*engine, patches);
+  }
+  {
+    SCOPED_TRACE("thin wall");
+    check_thin_wall(*engine, patches, false);
+  }
+}
