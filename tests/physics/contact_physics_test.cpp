@@ -222,26 +222,9 @@ struct FlywheelPinch {
     o.role = BodyRole::Object;
     o.mass_kg = 0.2;
     o.I_Bcm = Vec3(kI_kg_m2, 0.6 * kI_kg_m2, 0.6 * kI_kg_m2).asDiagonal();
+    o.X_WB = X_WB[0];
     d.bodies.push_back(o);
-    BodyDesc base;
-    base.name = "gripper-base";
-    base.role = BodyRole::GripperBase;
-    base.dynamic = false;
-    d.bodies.push_back(base);
-    for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
-      BodyDesc f;
-      f.name = to_string(role);
-      f.role = role;
-      f.mass_kg = 0.05;
-      f.I_Bcm = Mat3::Identity() * 1e-5;
-      d.bodies.push_back(f);
-    }
-    for (std::size_t i = 0; i < X_WB.size(); ++i) d.bodies[i].X_WB = X_WB[i];
-    d.base = 1;
-    d.finger_left = 2;
-    d.finger_right = 3;
-    d.closing_axis_B = Vec3::UnitX();
-    d.travel_m = 0.01;
+    test::add_test_gripper(d, X_WB, 1);
     const auto finger = cached_solid_field(tube, FieldSettings{});
     d.contact_model = contact_model_for(d, {cached_solid_field(wheel, FieldSettings{}), nullptr, finger, finger});
   }

@@ -103,25 +103,8 @@ ModelDesc cube_pinch(const std::vector<Pose>& X_WB) {
   d.time_step_s = 0.001;
   d.bodies.push_back(fixture_body());
   d.bodies.push_back(cube_body(0.03, 0.05, X_WB[1]));
-  BodyDesc base;
-  base.name = "gripper-base";
-  base.role = BodyRole::GripperBase;
-  base.dynamic = false;
-  d.bodies.push_back(base);
-  for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
-    BodyDesc f;
-    f.name = to_string(role);
-    f.role = role;
-    f.mass_kg = 0.05;
-    f.I_Bcm = Mat3::Identity() * 1e-5;
-    d.bodies.push_back(f);
-  }
-  for (std::size_t i = 0; i < X_WB.size(); ++i) d.bodies[i].X_WB = X_WB[i];
-  d.base = 2;
-  d.finger_left = 3;
-  d.finger_right = 4;
-  d.closing_axis_B = Vec3::UnitX();
-  d.travel_m = 0.01;
+  d.bodies[0].X_WB = X_WB[0];
+  test::add_test_gripper(d, X_WB, 2);
   const auto finger = box_field(Vec3(0.005, 0.01, 0.02));
   d.contact_model = contact_model_for(d, {box_field(Vec3(0.05, 0.05, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())),
                                           box_field(Vec3::Constant(0.015)), nullptr, finger, finger});

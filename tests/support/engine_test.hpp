@@ -27,6 +27,31 @@ inline std::string engine_param_name(const ::testing::TestParamInfo<std::string>
   return n;
 }
 
+/// Appends the test gripper to a model: a kinematic base and two 50 g fingers on sliders along
+/// the base's x with 10 mm of travel, at poses X_WB[base], [base + 1], [base + 2] (left, right).
+inline void add_test_gripper(ModelDesc& d, const std::vector<Pose>& X_WB, int base) {
+  BodyDesc b;
+  b.name = "gripper-base";
+  b.role = BodyRole::GripperBase;
+  b.dynamic = false;
+  b.X_WB = X_WB[base];
+  d.bodies.push_back(b);
+  for (BodyRole role : {BodyRole::FingerLeft, BodyRole::FingerRight}) {
+    BodyDesc f;
+    f.name = to_string(role);
+    f.role = role;
+    f.mass_kg = 0.05;
+    f.I_Bcm = Mat3::Identity() * 1e-5;
+    f.X_WB = X_WB[base + (role == BodyRole::FingerLeft ? 1 : 2)];
+    d.bodies.push_back(f);
+  }
+  d.base = base;
+  d.finger_left = base + 1;
+  d.finger_right = base + 2;
+  d.closing_axis_B = Vec3::UnitX();
+  d.travel_m = 0.01;
+}
+
 class EngineTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
