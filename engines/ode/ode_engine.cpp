@@ -1,7 +1,7 @@
 // The ODE engine. Contacts come from core (sdk/contact.hpp): before each step the world asks
 // its ContactQuery for the manifold of every touching pair and makes each point a contact joint
 // with Coulomb friction bounds (step()); where a pair's points form a patch, the patch carries
-// their friction as one joint and a torsion motor (make_patches). ODE's own collision (geoms,
+// their friction as one joint and a torsion motor (plan_friction). ODE's own collision (geoms,
 // spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
 // and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
 // global random generator, which would make results depend on the thread schedule.
@@ -194,8 +194,9 @@ class OdeWorld final : public World {
   // taken again from the same state with the bounds set from the normal forces just solved
   // (at most `coulomb_solves` solves, default 4; a held part needs one, a wedge closing two to
   // four). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
-  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default. Friction
-  // is carried per patch where a pair's points form one (make_patches), per point elsewhere.
+  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default. With
+  // `friction_patch_deg` set, friction is carried per patch where a pair's points form one, per
+  // point elsewhere (plan_friction).
   void step() override {
     if (desc_.base >= 0) drive_fingers();
     collide();
@@ -206,7 +207,7 @@ class OdeWorld final : public World {
     }
     save_state();
     warm_bounds();
-    make_patches();
+    plan_friction();
     for (int pass = 0;; ++pass) {
       for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
       for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
@@ -456,7 +457,9 @@ class OdeWorld final : public World {
     dPlaneSpace(n, d1, d2);
     return Vec3(d1[0], d1[1], d1[2]);
   }
-  void make_patches() {
+  // The first solve's friction: each point's axes (along its slip, else the plane's), and the
+  // patches with their bounds.
+  void plan_friction() {
     patches_.clear();
     members_.clear();
     role_.assign(points_.size(), kOwn);
@@ -707,7 +710,7 @@ class OdeWorld final : public World {
   std::vector<Patch> patches_;
   std::vector<std::size_t> members_;      // the patches' points, patch after patch
   std::vector<int> role_;                 // per point: kOwn (friction of its own) or kNoFriction (a patch's)
-  std::vector<char> used_;                // make_patches' scratch
+  std::vector<char> used_;                // plan_friction's scratch
   std::vector<Vec3> dir1_;                // per point: its friction box's first axis
   std::vector<double> raw_fn_;            // per point: its solved normal force (before the patch's share)
   std::vector<dJointFeedback> patch_fb_;  // per patch: its friction joint's, its torsion motor's
