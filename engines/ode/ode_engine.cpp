@@ -1,8 +1,8 @@
 // The ODE engine. Contacts come from core (sdk/contact.hpp): before each step the world asks
 // its ContactQuery for the manifold of every touching pair and makes each point a contact joint
-// with Coulomb friction bounds (step()); where a pair's points form a patch, the patch carries
-// their friction as one joint and a torsion motor (plan_friction). ODE's own collision (geoms,
-// spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
+// with Coulomb friction bounds (step()); with friction_patch_deg set, where a pair's points form
+// a patch, the patch carries their friction as one joint and a torsion motor (plan_friction).
+// ODE's own collision (geoms, spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
 // and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
 // global random generator, which would make results depend on the thread schedule.
 #include <ode/ode.h>

@@ -13,6 +13,8 @@
 //   fingerforge-bench meshsize  time per grasp against the object's triangle count
 //   fingerforge-bench bare      the speed target's ratio: a perturbed bracket IFM grasp on ODE
 //                               against the same protocol on bare ODE with a box pinch
+//
+//   fingerforge-bench WHAT [N]  N: repeats (default 5); for perturbed and bare, grasps (default 20)
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -610,12 +612,14 @@ int main(int argc, char** argv) {
   std::setvbuf(stdout, nullptr, _IOLBF, 0);  // a line as soon as it is measured, also into a pipe
   const std::string what = argc > 1 ? argv[1] : "all";
   const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 5;
+  // the rows of perturbed grasps take the count as their number of grasps (default 20)
+  const int grasps = argc > 2 ? repeats : 20;
   try {
     if (what == "grasps" || what == "all") bench_grasps(repeats);
     if (what == "all") std::printf("\n");
     if (what == "ifm" || what == "all") bench_ifm(repeats);
     if (what == "all") std::printf("\n");
-    if (what == "perturbed" || what == "all") bench_perturbed(20);
+    if (what == "perturbed" || what == "all") bench_perturbed(grasps);
     if (what == "all") std::printf("\n");
     if (what == "overhead" || what == "all") bench_overhead(repeats);
     if (what == "all") std::printf("\n");
@@ -627,7 +631,7 @@ int main(int argc, char** argv) {
     if (what == "all") std::printf("\n");
     if (what == "meshsize" || what == "all") bench_meshsize(repeats);
     if (what == "all") std::printf("\n");
-    if (what == "bare" || what == "all") bench_bare(20);
+    if (what == "bare" || what == "all") bench_bare(grasps);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "fingerforge-bench: %s\n", e.what());
     return 1;
