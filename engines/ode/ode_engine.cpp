@@ -393,21 +393,23 @@ class OdeWorld final : public World {
     }
     return holds;
   }
-  // Body a's tangential velocity on b at a point.
-  Vec3 slip_velocity(const ContactPoint& p) const {
-    const Vec3 v = point_velocity(p.body_a, p.p_W) - point_velocity(p.body_b, p.p_W);
-    return v - v.dot(p.n_W) * p.n_W;
+  // Body a's velocity on body b at p_W, across the normal n_W (a point's, or a patch's centre's).
+  Vec3 tangential_velocity(int a, int b, const Vec3& p_W, const Vec3& n_W) const {
+    const Vec3 v = point_velocity(a, p_W) - point_velocity(b, p_W);
+    return v - v.dot(n_W) * n_W;
   }
+  Vec3 slip_velocity(const ContactPoint& p) const { return tangential_velocity(p.body_a, p.body_b, p.p_W, p.n_W); }
   // The larger of a friction force's components along a box's two axes (d1, n × d1).
   static double friction_box_load(const Vec3& f, const Vec3& d1, const Vec3& n) {
     return std::max(std::abs(f.dot(d1)), std::abs(f.dot(n.cross(d1))));
   }
-  // A point's friction axes in the next solve: the first along its slip, kept while it sticks.
-  void aim_point(std::size_t i, const Vec3& slip) {
-    const Vec3& n = points_[i].n_W;
-    if (slip.norm() > kSlip_m_s) dir1_[i] = slip;
-    dir1_[i] = (dir1_[i] - dir1_[i].dot(n) * n).normalized();
+  // A friction box's first axis for the next solve: along the slip, kept while the contact
+  // sticks; across the normal n.
+  static Vec3 friction_axis(const Vec3& axis, const Vec3& slip, const Vec3& n) {
+    const Vec3 d = slip.norm() > kSlip_m_s ? slip : axis;
+    return (d - d.dot(n) * n).normalized();
   }
+  void aim_point(std::size_t i, const Vec3& slip) { dir1_[i] = friction_axis(dir1_[i], slip, points_[i].n_W); }
   Vec3 angular_velocity(int id) const {
     dBodyID b = id < 0 ? nullptr : bodies_[id];
     if (!b) return Vec3::Zero();
@@ -422,7 +424,7 @@ class OdeWorld final : public World {
     return Vec3(v[0], v[1], v[2]);
   }
 
-  // Friction per patch (`friction_patch_deg`, default 15°). A pair's points whose normals lie
+  // Friction per patch (`friction_patch_deg`, off by default). A pair's points whose normals lie
   // within that angle of the first one's form a patch. While every point of a patch has a bound
   // from the step before (and it has three or more), its points take only their normal rows,
   // and the patch's friction is one contact joint at its centre of pressure (weighted by those
@@ -509,10 +511,12 @@ class OdeWorld final : public World {
     }
     patch_fb_.assign(2 * patches_.size(), dJointFeedback{});
   }
-  double arm(const Patch& k, std::size_t j) const {
+  // Point j's offset from the patch's centre across its normal, and its length (the point's arm).
+  Vec3 across(const Patch& k, std::size_t j) const {
     const Vec3 r = points_[j].p_W - k.p_W;
-    return (r - r.dot(k.n_W) * k.n_W).norm();
+    return r - r.dot(k.n_W) * k.n_W;
   }
+  double arm(const Patch& k, std::size_t j) const { return across(k, j).norm(); }
   void set_capacity(Patch& k) {
     k.F_N = k.T_N_m = 0;
     for (std::size_t m = k.first; m < k.first + k.count; ++m) {
@@ -526,12 +530,10 @@ class OdeWorld final : public World {
   // or, sticking, the box of the capacities. Returns whether it slips.
   bool aim(Patch& k) {
     const ContactPoint& p = points_[members_[k.first]];
-    Vec3 v = point_velocity(p.body_a, k.p_W) - point_velocity(p.body_b, k.p_W);
-    v -= v.dot(k.n_W) * k.n_W;
+    const Vec3 v = tangential_velocity(p.body_a, p.body_b, k.p_W, k.n_W);
     const double w = (angular_velocity(p.body_a) - angular_velocity(p.body_b)).dot(k.n_W);
     const bool slips = v.norm() > kSlip_m_s || (k.F_N > 0 && std::abs(w) * k.T_N_m / k.F_N > kSlip_m_s);
-    if (slips && v.norm() > kSlip_m_s) k.dir_W = v;
-    k.dir_W = (k.dir_W - k.dir_W.dot(k.n_W) * k.n_W).normalized();
+    k.dir_W = friction_axis(k.dir_W, v, k.n_W);
     k.friction_N = k.F_N;
     k.torsion_N_m = k.T_N_m;
     const double D = std::sqrt(k.F_N * k.F_N * v.squaredNorm() + k.T_N_m * k.T_N_m * w * w);
@@ -544,10 +546,9 @@ class OdeWorld final : public World {
   void add_patch_joints(std::size_t i) {
     Patch& k = patches_[i];
     patch_fb_[2 * i] = patch_fb_[2 * i + 1] = dJointFeedback{};
+    if (!jointed_[members_[k.first]]) return;  // neither body moves (add_joint, for its points)
     const ContactPoint& p = points_[members_[k.first]];
     dBodyID b1 = p.body_a < 0 ? nullptr : bodies_[p.body_a], b2 = p.body_b < 0 ? nullptr : bodies_[p.body_b];
-    const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
-    if (!dyn1 && !dyn2) return;
     k.reversed = b1 == nullptr;
     if (k.friction_N > 0) {
       dContact ct{};
@@ -590,16 +591,15 @@ class OdeWorld final : public World {
       double n_sum = 0, nd2_sum = 0;
       for (std::size_t m = k.first; m < k.first + k.count; ++m) {
         const std::size_t j = members_[m];
-        const double fn = std::max(0.0, raw_fn_[j]);
+        const double fn = std::max(0.0, raw_fn_[j]), d = arm(k, j);
         n_sum += fn;
-        nd2_sum += fn * arm(k, j) * arm(k, j);
+        nd2_sum += fn * d * d;
       }
       if (n_sum <= 0) continue;
       for (std::size_t m = k.first; m < k.first + k.count; ++m) {
         const std::size_t j = members_[m];
         const double fn = std::max(0.0, raw_fn_[j]);
-        Vec3 r = points_[j].p_W - k.p_W;
-        r -= r.dot(k.n_W) * k.n_W;
+        const Vec3 r = across(k, j);
         contacts_[j].f_a_W += fn / n_sum * k.f_t_W;
         if (nd2_sum > 0) contacts_[j].f_a_W += k.tau_N_m * fn / nd2_sum * k.n_W.cross(r);
       }

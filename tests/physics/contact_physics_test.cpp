@@ -70,7 +70,7 @@ void check_v_groove(const Engine& engine, const std::map<std::string, std::strin
     SCOPED_TRACE(mu);
     Scenario s = load_scenario(test::scenario("peg"));
     s.material.mu_finger_object = mu;
-    const double y_mm = peg_offset_after_grasp_mm(GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, vv)), settings), s);
+    const double y_mm = peg_offset_after_grasp_mm(test::simulator_for(engine, s, vv, settings), s);
     if (std::tan(kGrooveTheta) > mu) {
       EXPECT_LE(y_mm, 0.3) << "the peg should slide to the groove's bottom";
     } else {
@@ -94,7 +94,7 @@ TEST(OdeCoulombSolves, OneSolvePerStepLetsTheWedgedPegSlide) {
   Scenario s = load_scenario(test::scenario("peg"));
   s.material.mu_finger_object = 0.8;
   auto offset_mm = [&](const std::map<std::string, std::string>& settings) {
-    return peg_offset_after_grasp_mm(GraspSimulator(*engine, std::make_shared<const GraspModel>(compile_model(s, vv)), settings), s);
+    return peg_offset_after_grasp_mm(test::simulator_for(*engine, s, vv, settings), s);
   };
   const double resolved = offset_mm({}), once = offset_mm({{"coulomb_solves", "1"}});
   EXPECT_NEAR(resolved, 3.0, 0.3) << "re-solved until Coulomb's law holds: wedged where it first touched";
@@ -116,7 +116,7 @@ void check_thin_wall(const Engine& engine, const std::map<std::string, std::stri
   s.gripper.force_N = 2.0;
   s.material.mu_finger_object = 0.4;
   FingerPair flat = base_fingers(s);
-  auto simulator = [&] { return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, flat)), settings); };
+  auto simulator = [&] { return test::simulator_for(engine, s, flat, settings); };
   std::vector<Vec3> tilts{Vec3::Zero(), Vec3(0, 0, 4 * kDeg), Vec3(0, 0, 8 * kDeg), Vec3(0, 4 * kDeg, 0), Vec3(0, 8 * kDeg, 0)};
   if (slow) tilts = {Vec3::Zero(), Vec3(0, 0, 8 * kDeg), Vec3(0, 8 * kDeg, 0)};  // seconds per grasp: the extremes
   {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -52,15 +53,19 @@ inline void add_test_gripper(ModelDesc& d, const std::vector<Pose>& X_WB, int ba
   d.travel_m = 0.01;
 }
 
+/// A simulator of scenario s with fingers f on an engine, with engine settings.
+inline GraspSimulator simulator_for(const Engine& engine, const Scenario& s, FingerPair f,
+                                    const std::map<std::string, std::string>& settings) {
+  return GraspSimulator(engine, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), settings);
+}
+
 class EngineTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     ASSERT_NE(Registry::global().find(PluginKind::Engine, GetParam()), nullptr) << "no engine plugin found";
     engine_ = Registry::global().create<Engine>(GetParam());
   }
-  GraspSimulator simulator(const Scenario& s, FingerPair f) const {
-    return GraspSimulator(*engine_, std::make_shared<const GraspModel>(compile_model(s, std::move(f))), s.engine.settings);
-  }
+  GraspSimulator simulator(const Scenario& s, FingerPair f) const { return simulator_for(*engine_, s, std::move(f), s.engine.settings); }
   bool engine_has(const char* capability) const { return Registry::global().find(PluginKind::Engine, GetParam())->has(capability); }
   PluginPtr<Engine> engine_{nullptr, nullptr};
 };
