@@ -159,12 +159,24 @@ void FieldContactQuery::find_tracked(const std::vector<Pose>& X_WB, bool manifol
   }
 }
 
-// How far any sample of a solid whose samples lie within r of its origin moves between
-// poses X0 and X: |Δt| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the
-// rotation θ between them.
-double motion_bound(const Pose& X0, const Pose& X, double r) {
+// How far any point of a solid within the sphere (centre c, radius r, in its own frame) moves
+// between poses X0 and X: X p − X0 p = (R − R0)(p − c) + (X c − X0 c), so at most
+// |X c − X0 c| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the rotation θ
+// between them. About the samples' own centre, not the body's origin: a body whose origin lies
+// off its surface (a part's mesh origin at a corner, a fixture's in the plate) would otherwise
+// count its rotations at a lever arm up to twice its size.
+struct Sphere {
+  Vec3 c = Vec3::Zero();
+  double r = 0;
+};
+double motion_bound(const Pose& X0, const Pose& X, const Sphere& s) {
   const double tr = (X0.linear().transpose() * X.linear()).trace();
-  return (X.translation() - X0.translation()).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * r;
+  return (X * s.c - X0 * s.c).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * s.r;
+}
+// The sphere of a field's samples: its sample tree's root.
+Sphere samples_sphere(const SolidField& f) {
+  if (f.nodes().empty()) return {Vec3::Zero(), f.sample_radius_m()};
+  return {f.nodes()[0].centre_B, f.nodes()[0].radius_m};
 }
 
 bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, double tolerance_m,
@@ -172,14 +184,14 @@ bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose
   if (!u.valid || u.manifold != manifold) return false;
   const Pose X_WA = X_WB[a];
   const Pose X_WBb = b < 0 ? Pose::Identity() : X_WB[b];
-  const double r_a = model_.bodies[a].field->sample_radius_m();
+  const Sphere s_a = samples_sphere(*model_.bodies[a].field);
   if (b < 0) {
-    if (motion_bound(u.X_ab, X_WA, r_a) >= tolerance_m) return false;
+    if (motion_bound(u.X_ab, X_WA, s_a) >= tolerance_m) return false;
   } else {
     // every point of either surface: b's samples seen from a, and a's from b
     const Pose X_ab = X_WA.inverse() * X_WBb;
-    const double r_b = model_.bodies[b].field->sample_radius_m();
-    if (motion_bound(u.X_ab, X_ab, r_b) >= tolerance_m || motion_bound(u.X_ab.inverse(), X_ab.inverse(), r_a) >= tolerance_m)
+    const Sphere s_b = samples_sphere(*model_.bodies[b].field);
+    if (motion_bound(u.X_ab, X_ab, s_b) >= tolerance_m || motion_bound(u.X_ab.inverse(), X_ab.inverse(), s_a) >= tolerance_m)
       return false;
   }
   for (const Tracked& t : u.points) {
@@ -270,7 +282,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   };
   Vec3 g_F;
   // how much any sample's φ can have fallen since the list was made
-  const double fall = list.valid ? kLipschitz * motion_bound(list.X_FS, X_FS, s.sample_radius_m()) : margin;
+  const double fall = list.valid ? kLipschitz * motion_bound(list.X_FS, X_FS, samples_sphere(s)) : margin;
   if (fall < margin) {
     for (std::size_t k = 0; k < list.near.size(); ++k) {
       // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)

@@ -11,6 +11,7 @@
 #include <cstdio>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -37,6 +38,7 @@ struct Settings {
   double contact_tracking_m;  // ContactQuery::find_tracked's tolerance (0: found every step)
   int coulomb_solves;         // at most this many solves of a step with contacts (1: no re-solve)
   double patch_angle_rad;     // friction per patch of points whose normals lie within this (0: per point)
+  bool guess_friction;        // a step's first solve starts from last step's friction (checked: guess_failed)
 };
 
 const std::vector<SettingSpec<Settings>>& settings_table() {
@@ -47,7 +49,8 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"contact_cfm", "1e-6", 0, 1, 1, &Settings::contact_cfm},
                                          {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m},
                                          {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
-                                         {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad}};
+                                         {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},
+                                         {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction}};
     add_shared_settings(t);
     return t;
   }();
@@ -208,13 +211,17 @@ class OdeWorld final : public World {
     save_state();
     warm_bounds();
     plan_friction();
+    guess_friction();
     for (int pass = 0;; ++pass) {
       for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
       for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
       dWorldStep(world_, desc_.time_step_s);
+      solved_bound_N_ = bound_N_;  // coulomb_holds sets the next solve's
       read_forces();
       dJointGroupEmpty(contact_group_);
-      if (pass + 1 >= set_.coulomb_solves || coulomb_holds()) break;
+      const bool guessed = pass == 0 && guess_failed();
+      if (!guessed && (pass + 1 >= set_.coulomb_solves || coulomb_holds())) break;
+      if (guessed) pass = -1;  // the same first solve again, the wrong guesses bounded
       restore_state();
       if (desc_.base >= 0) drive_fingers();
     }
@@ -335,6 +342,16 @@ class OdeWorld final : public World {
       ct.surface.bounce_vel = 0.01;
     }
     ct.surface.mu = pyramid ? desc_.mu_between(p.body_a, p.body_b) : bound_N_[i];  // a coefficient, or a force limit (N)
+    if (!pyramid && role_[i] == kOwn && (guess_[i][0] != kBounded || guess_[i][1] != kBounded)) {
+      // guess_friction's: per axis a row without bounds (μ = ∞), no row (its force applied), or
+      // a bounded one; dContactMu2 (in ODE 0.16 the same flag as dContactAxisDep) gives each
+      // axis its own rows
+      ct.surface.mode |= dContactMu2;
+      auto limit = [&](int k) { return guess_[i][k] == kFree ? dInfinity : guess_[i][k] == kBounded ? bound_N_[i] : 0.0; };
+      ct.surface.mu = limit(0);
+      ct.surface.mu2 = limit(1);
+      apply_fixed_friction(i, dyn1 ? b1 : nullptr, dyn2 ? b2 : nullptr);
+    }
     if (role_[i] == kNoFriction) ct.surface.mu = 0;  // ODE makes it a single (normal) row
     if (role_[i] == kOwn) {  // the friction box's first axis (aim_point)
       for (int a = 0; a < 3; ++a) ct.fdir1[a] = dir1_[i][a];
@@ -355,6 +372,7 @@ class OdeWorld final : public World {
       contacts_[i].f_a_W = jointed_[i] ? Vec3((reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]))
                                        : Vec3(Vec3::Zero());
       raw_fn_[i] = contacts_[i].f_a_W.dot(points_[i].n_W);
+      if (jointed_[i]) contacts_[i].f_a_W += fixed_friction(i);  // across the normal: raw_fn_ is the same
     }
     read_patch_forces();
   }
@@ -663,16 +681,84 @@ class OdeWorld final : public World {
   static constexpr double kMatch_m = 0.0003;
   void warm_bounds() {
     bound_N_.assign(points_.size(), -1.0);
+    match_.assign(points_.size(), -1);
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const ContactPoint& p = points_[i];
       const Vec3 p_A = point_in_a(p);
       double best = kMatch_m * kMatch_m;
-      for (const Remembered& r : last_)
+      for (std::size_t m = 0; m < last_.size(); ++m) {
+        const Remembered& r = last_[m];
         if (r.a == p.body_a && r.b == p.body_b && (r.p_A - p_A).squaredNorm() < best) {
           best = (r.p_A - p_A).squaredNorm();
           bound_N_[i] = desc_.mu_between(p.body_a, p.body_b) * r.fn_N;
+          match_[i] = static_cast<int>(m);
         }
+      }
     }
+  }
+  // The guess that speeds up the first solve (`guess_friction`, on by default). ODE's direct
+  // solver factors the rows without bounds in one go and takes the bounded ones one at a time,
+  // each with updates of the factorization and often pivots (ODE 0.16 lcp.cpp), so a held
+  // part's LCP is mostly its friction rows taken one by one. Each friction axis of a point
+  // matched to last step's is guessed from how last step's friction lay on it: inside its bound
+  // (kFree: a row without bounds, μ = ∞, one of the rows factored at once), at its bound (kAtPlus,
+  // kAtMinus: no row; the bound's force is applied to both bodies), or in between (kBounded). The
+  // solve is then checked against the bounded problem's conditions: a free axis's friction within
+  // its bound, and a fixed axis's point not slipping along its friction (friction opposes
+  // slip). Where all hold, the solution is the bounded problem's own: that problem's solution is
+  // unique (every row has a CFM, so its matrix is positive definite) and this one meets all its
+  // conditions. Otherwise the axes that failed are bounded and the first solve is taken again
+  // (after two wrong guesses, with every axis bounded). Returns whether it must be taken again.
+  static constexpr signed char kBounded = 0, kFree = 1, kAtPlus = 2, kAtMinus = 3;
+  static constexpr double kInside = 0.8, kAtBound = 0.999;  // of last step's bound
+  Vec3 axis(std::size_t i, int k) const { return k == 0 ? dir1_[i] : Vec3(points_[i].n_W.cross(dir1_[i])); }
+  void guess_friction() {
+    guess_.assign(points_.size(), {kBounded, kBounded});
+    guesses_failed_ = 0;
+    if (!set_.guess_friction) return;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;
+      const Remembered& r = last_[match_[i]];
+      if (!(r.bound_N > 0)) continue;
+      for (int k = 0; k < 2; ++k) {
+        const double c = r.f_t_W.dot(axis(i, k));
+        if (std::abs(c) >= kAtBound * r.bound_N)
+          guess_[i][k] = c > 0 ? kAtPlus : kAtMinus;
+        else if (std::abs(c) < kInside * r.bound_N)
+          guess_[i][k] = kFree;
+      }
+    }
+  }
+  // A fixed axis's friction, on body a (the bound along the axis, its sign guessed).
+  Vec3 fixed_friction(std::size_t i) const {
+    Vec3 f = Vec3::Zero();
+    for (int k = 0; k < 2; ++k)
+      if (guess_[i][k] == kAtPlus || guess_[i][k] == kAtMinus) f += (guess_[i][k] == kAtPlus ? 1.0 : -1.0) * bound_N_[i] * axis(i, k);
+    return f;
+  }
+  void apply_fixed_friction(std::size_t i, dBodyID a, dBodyID b) {
+    const Vec3 f = fixed_friction(i), &p = points_[i].p_W;
+    if (f.squaredNorm() == 0) return;
+    if (a) dBodyAddForceAtPos(a, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
+    if (b) dBodyAddForceAtPos(b, -f.x(), -f.y(), -f.z(), p.x(), p.y(), p.z());
+  }
+  bool guess_failed() {
+    bool failed = false;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!jointed_[i] || role_[i] != kOwn || bound_N_[i] < 0) continue;
+      for (int k = 0; k < 2; ++k) {
+        const signed char g = guess_[i][k];
+        if (g == kBounded) continue;
+        const Vec3 d = axis(i, k);
+        const bool holds = g == kFree ? std::abs(contacts_[i].f_a_W.dot(d)) <= bound_N_[i]
+                                      : (g == kAtPlus ? 1.0 : -1.0) * slip_velocity(points_[i]).dot(d) <= 0;
+        if (holds) continue;
+        guess_[i][k] = kBounded;
+        failed = true;
+      }
+    }
+    if (failed && ++guesses_failed_ >= 2) guess_.assign(points_.size(), {kBounded, kBounded});
+    return failed;
   }
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),
   // at the poses the manifold was found for: where last step's points are matched.
@@ -682,8 +768,10 @@ class OdeWorld final : public World {
     for (std::size_t i = 0; i < points_.size(); ++i) {
       const ContactPoint& p = points_[i];
       if (!jointed_[i]) continue;
-      const Vec3 p_A = point_in_a(p);
-      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, raw_fn_[i])});
+      const Vec3 p_A = point_in_a(p), f = contacts_[i].f_a_W;
+      // the friction and the bound it was solved with: the next step's guess (guess_friction)
+      const double bound = role_[i] == kOwn ? solved_bound_N_[i] : -1.0;
+      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, raw_fn_[i]), f - f.dot(p.n_W) * p.n_W, bound});
     }
   }
 
@@ -706,6 +794,10 @@ class OdeWorld final : public World {
   std::vector<bool> reversed_;
   std::vector<bool> jointed_;    // the point became a joint (one of its bodies moves)
   std::vector<double> bound_N_;  // per point: friction force bound, < 0 for ODE's own pyramid
+  std::vector<double> solved_bound_N_;  // per point: the bound of the solve last taken
+  std::vector<int> match_;              // per point: last step's point it continues (last_), or -1
+  std::vector<std::array<signed char, 2>> guess_;  // per point and friction axis: guess_friction's
+  int guesses_failed_ = 0;                         // this step's
   std::vector<SavedBody> saved_;
   std::vector<Patch> patches_;
   std::vector<std::size_t> members_;      // the patches' points, patch after patch
@@ -718,6 +810,8 @@ class OdeWorld final : public World {
     int a, b;
     Vec3 p_A;
     double fn_N;
+    Vec3 f_t_W;      // its friction on a
+    double bound_N;  // its friction's bound (< 0: ODE's pyramid, or a patch's)
   };
   std::vector<Remembered> last_;  // last step's points and normal forces
   // scratch of collide(), kept so that a step allocates nothing

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numbers>
 
@@ -99,6 +100,25 @@ TEST(OdeCoulombSolves, OneSolvePerStepLetsTheWedgedPegSlide) {
   const double resolved = offset_mm({}), once = offset_mm({{"coulomb_solves", "1"}});
   EXPECT_NEAR(resolved, 3.0, 0.3) << "re-solved until Coulomb's law holds: wedged where it first touched";
   EXPECT_LT(once, 2.5) << "one solve per step: the pyramid's bound lets the wedged peg slide";
+}
+
+// ODE's friction guess (`guess_friction`, on by default: docs/engines.md) only changes how the
+// first solve of a step is found, not what it is: where its checks pass, the solution is the
+// bounded problem's own (that problem's solution is unique). So a grasp with the guess and one
+// without end in the same pose to rounding — the cube's box pinch (flat faces: held points well
+// inside their friction, and slipping ones at their bound, both guessed) within 1e-12 m, where
+// its two solves' rounding left 1e-15 m (accepting a free axis's friction unchecked: 1.3e-10 m).
+TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const Scenario s = load_scenario(test::scenario("cube"));
+  auto final_pose = [&](const char* guess) {
+    const GraspRecord r = test::simulator_for(*engine, s, base_fingers(s), {{"guess_friction", guess}}).run(s.X_OT_nominal);
+    EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
+    return r.X_TO_final;
+  };
+  const Pose guessed = final_pose("1"), bounded = final_pose("0");
+  EXPECT_LT((guessed.translation() - bounded.translation()).norm(), 1e-12);
+  EXPECT_LT((guessed.linear() - bounded.linear()).norm(), 1e-10);
 }
 
 // A 2 mm wall, 50 g, standing on the plate, pinched on its faces by flat block fingers whose
@@ -196,7 +216,14 @@ INSTANTIATE_TEST_SUITE_P(AllEngines, ContactPhysics, ::testing::ValuesIn(test::e
 // Coulomb's law each ring passes at most μ F R̄ of torque (μ 0.4: 7.8 mN·m), so
 //  - turned at a constant 20 rad/s the flywheel slips in the fingers and spins up at
 //    α = 2 μ F R̄ / I = 156 rad/s², to 7.8 rad/s after 50 ms;
-//  - turned with an angular acceleration of α/2 it sticks: it turns with the fingers.
+//  - turned with an angular acceleration of α/2 it sticks: it turns with the fingers;
+//  - turned at a constant 10 rad/s, it catches up with the fingers after 10/α = 64 ms and then
+//    turns with them, no faster: friction stops a slip, it never drives one. (Slipping for
+//    long, the wheel drifts across the fingers: an off-centre ring's friction on a spinning
+//    face has a resultant across its offset, so the centred pinch is only neutrally stable, and
+//    the solvers' uneven split of the normal force over the ring seeds the offset. Bullet's
+//    wheel was 5 mm off after 160 ms at 20 rad/s, its ring running off the face, hence the
+//    short slips here.)
 // (A friction bounded per tangent direction, a pyramid, would spin it up at 4/π of α: both
 // components of each point's friction at their bound as it slips along the ring.)
 namespace {
@@ -228,23 +255,30 @@ struct FlywheelPinch {
     const auto finger = cached_solid_field(tube, FieldSettings{});
     d.contact_model = contact_model_for(d, {cached_solid_field(wheel, FieldSettings{}), nullptr, finger, finger});
   }
-  // The flywheel's spin about the jaw axis (rad/s) after 50 ms of the gripper turning at
-  // ω(t) = w0 + a·t, and the gripper's.
-  std::pair<double, double> spin_after_turning(const Engine& e, double w0, double a,
-                                              const std::map<std::string, std::string>& settings = {}) const {
+  // The flywheel's spin about the jaw axis (rad/s) after each step of the gripper turning at
+  // omega_at(step) (rad/s, from the first step after the fingers have closed).
+  std::vector<double> spins(const Engine& e, const std::function<double(int)>& omega_at, int steps,
+                            const std::map<std::string, std::string>& settings) const {
     ModelDesc with = d;
     with.settings = settings;
     auto w = e.build(with);
     w->set_finger_motor(0.05, kForce_N);
     for (int i = 0; i < 100; ++i) w->step();  // closed and pressing
-    double omega = w0;
-    for (int i = 0; i < 50; ++i) {
-      omega = w0 + a * (i + 1) * d.time_step_s;
-      const Vec3 w_W = omega * Vec3::UnitX(), p_base = w->body_state(1).X_WB.translation();
+    std::vector<double> spin;
+    for (int i = 0; i < steps; ++i) {
+      const Vec3 w_W = omega_at(i) * Vec3::UnitX(), p_base = w->body_state(1).X_WB.translation();
       w->set_base_velocity(w_W.cross(p_base), w_W);  // about the jaw axis, the world's x
       w->step();
+      spin.push_back(w->body_state(0).w_WB.x());
     }
-    return {w->body_state(0).w_WB.x(), omega};
+    return spin;
+  }
+  // The flywheel's spin after 50 ms of the gripper turning at ω(t) = w0 + a·t, and the gripper's.
+  std::pair<double, double> spin_after_turning(const Engine& e, double w0, double a,
+                                              const std::map<std::string, std::string>& settings = {}) const {
+    const double h = d.time_step_s;
+    const auto spin = spins(e, [&](int i) { return w0 + a * (i + 1) * h; }, 50, settings);
+    return {spin.back(), w0 + a * 50 * h};
   }
 };
 
@@ -257,6 +291,13 @@ void check_flywheel(const Engine& engine, const std::map<std::string, std::strin
   EXPECT_NEAR(slipping, fp.kAlpha * 0.05, 0.1 * fp.kAlpha * 0.05) << "fingers at " << w_fingers << " rad/s";
   const auto [sticking, w_turned] = fp.spin_after_turning(engine, 0, fp.kAlpha / 2, settings);
   EXPECT_NEAR(sticking, w_turned, 0.05 * w_turned) << "below the ring's torque limit the flywheel turns with the fingers";
+  // turned at 10 rad/s: the flywheel catches up with the fingers after 10/α = 64 ms and from
+  // then on turns with them, no faster
+  const auto up = fp.spins(engine, [](int) { return 10.0; }, 150, settings);
+  EXPECT_NEAR(up[31], fp.kAlpha * 0.032, 0.1 * fp.kAlpha * 0.032) << "32 ms: half way, spinning up at α";
+  double off = 0;
+  for (std::size_t i = 80; i < up.size(); ++i) off = std::max(off, std::abs(up[i] - 10.0));
+  EXPECT_LT(off, 0.05 * 10.0) << "from 80 to 150 ms the flywheel turns with the fingers (most off, rad/s)";
 }
 }  // namespace
 
