@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "fingerforge/sdk/contact_reduction.hpp"
@@ -85,6 +86,7 @@ class FieldContactQuery final : public ContactQuery {
     Pose X_FS = Pose::Identity();
     std::vector<int> near;
     std::vector<double> phi;  // each near sample's φ when listed
+    double clear_m = 0;       // every sample not listed was at least this far outside (≥ 0)
   };
   void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
@@ -283,7 +285,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   Vec3 g_F;
   // how much any sample's φ can have fallen since the list was made
   const double fall = list.valid ? kLipschitz * motion_bound(list.X_FS, X_FS, samples_sphere(s)) : margin;
-  if (fall < margin) {
+  if (fall < list.clear_m) {
     for (std::size_t k = 0; k < list.near.size(); ++k) {
       // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
       if (list.phi[k] - fall > kSkipSlack_m) continue;
@@ -301,18 +303,34 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
   // interpolant is above the margin
   const double reach = margin + voxel;
-  auto cannot_reach = [&](const SampleNode& n) { return f.lower_bound(X_FS * n.centre_B) > n.radius_m + reach; };
+  // How far outside every sample not listed is (clear_m): a culled node's samples at least its
+  // bound less a voxel (the interpolant's undershoot), a probed sample its φ. Bodies apart keep
+  // their empty list until they have moved that far, not only the margin.
+  double clear = std::numeric_limits<double>::infinity();
+  auto cannot_reach = [&](const SampleNode& n) {
+    const double lb = f.lower_bound(X_FS * n.centre_B) - n.radius_m;
+    if (lb <= reach) return false;
+    clear = std::min(clear, lb - voxel);
+    return true;
+  };
   auto probe_sample = [&](int i) {
     const Vec3 p_F = X_FS * s.samples()[i].p_B;
     // the coarse bound first: one array read against the fine field's eight
-    if (f.lower_bound(p_F) > reach) return;
+    if (const double lb = f.lower_bound(p_F); lb > reach) {
+      clear = std::min(clear, lb - voxel);
+      return;
+    }
     const double phi = probe.phi_gradient(p_F, g_F);
-    if (phi >= margin) return;
+    if (phi >= margin) {
+      clear = std::min(clear, phi);
+      return;
+    }
     list.near.push_back(i);
     list.phi.push_back(phi);
     take_if_inside(i, phi, p_F, g_F);
   };
   s.for_each_sample(cannot_reach, probe_sample, stack_);
+  list.clear_m = clear;
 }
 
 void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {

@@ -42,6 +42,17 @@ class LeafTable {
     for (int a = 0; a < 3; ++a) n_[a] = (hi[a] - lo[a]) / kDim + 1;
     table_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], nullptr);
     for (const Leaf* l : all) table_[slot(l->origin())] = l;
+    // where the tree has no leaf its value is a tile's (or the background), one value over the
+    // leaf's whole block: read through the accessor once, here
+    tile_.assign(table_.size(), 0.0f);
+    auto acc = grid.getConstAccessor();
+    for (int i = 0; i < n_[0]; ++i)
+      for (int j = 0; j < n_[1]; ++j)
+        for (int k = 0; k < n_[2]; ++k) {
+          const openvdb::Coord c = origin_.offsetBy(i * kDim, j * kDim, k * kDim);
+          const std::size_t s = slot(c);
+          if (!table_[s]) tile_[s] = acc.getValue(c);
+        }
   }
   // The leaf holding voxel c, or nullptr where the tree has no leaf (a tile: read through the
   // accessor).
@@ -49,7 +60,15 @@ class LeafTable {
     const std::size_t s = slot(c);
     return s == kOutside ? nullptr : table_[s];
   }
-  std::size_t memory_bytes() const { return table_.size() * sizeof(const Leaf*); }
+  // Voxel c's value if c lies in the table's box (from its leaf, or its block's tile value).
+  bool value(const openvdb::Coord& c, float& v) const {
+    const std::size_t s = slot(c);
+    if (s == kOutside) return false;
+    const Leaf* l = table_[s];
+    v = l ? l->buffer().data()[Leaf::coordToOffset(c)] : tile_[s];
+    return true;
+  }
+  std::size_t memory_bytes() const { return table_.size() * (sizeof(const Leaf*) + sizeof(float)); }
 
  private:
   static constexpr std::size_t kOutside = static_cast<std::size_t>(-1);
@@ -64,6 +83,7 @@ class LeafTable {
   openvdb::Coord origin_;  // the lowest leaf origin (voxels)
   int n_[3] = {0, 0, 0};   // leaves per axis
   std::vector<const Leaf*> table_;
+  std::vector<float> tile_;  // per slot without a leaf: the tree's value there
 };
 
 struct SolidField::Grids {
@@ -82,7 +102,8 @@ struct SolidField::Probe::Impl {
   double inv_voxel, voxel;
   // One voxel's value: from its leaf's buffer, or through the accessor where there is no leaf.
   float getValue(const openvdb::Coord& c) const {
-    if (const Leaf* leaf = leaves.leaf(c)) return leaf->buffer().data()[Leaf::coordToOffset(c)];
+    float v;
+    if (leaves.value(c, v)) return v;
     return acc.getValue(c);
   }
   // OpenVDB's own trilinear sampler (it takes any object with getValue(Coord)): the same
@@ -369,6 +390,7 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
   const int band_cells = 6;
   const openvdb::FloatGrid::Ptr coarse = level_set(mesh, h, band_cells + 2, 2.0);
   f->coarse_h_ = h;
+  f->coarse_inv_h_ = 1.0 / h;
   const Vec3 pad = Vec3::Constant(band_cells * h);
   f->coarse_origin_ = f->bounds_.min - pad;
   for (int a = 0; a < 3; ++a)
@@ -399,7 +421,7 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
 double SolidField::lower_bound(const Vec3& p) const {
   int c[3];
   for (int a = 0; a < 3; ++a) {
-    c[a] = static_cast<int>(std::floor((p[a] - coarse_origin_[a]) / coarse_h_));
+    c[a] = static_cast<int>(std::floor((p[a] - coarse_origin_[a]) * coarse_inv_h_));
     if (c[a] < 0 || c[a] >= coarse_n_[a]) {
       // outside the dense box: the solid lies inside its bounding box
       return (bounds_.min - p).cwiseMax(p - bounds_.max).cwiseMax(0.0).norm();

@@ -105,6 +105,7 @@ class SolidField {
   // coarse dense field: values at cell centres origin + h·(i+½, j+½, k+½)
   Vec3 coarse_origin_ = Vec3::Zero();
   double coarse_h_ = 0;
+  double coarse_inv_h_ = 0;  // 1 / coarse_h_: lower_bound multiplies (a point within rounding of a cell's face may read its neighbour's bound)
   int coarse_n_[3] = {0, 0, 0};
   std::vector<float> coarse_;
 };
