@@ -222,6 +222,7 @@ class OdeWorld final : public World {
       const bool guessed = pass == 0 && guess_failed();
       if (!guessed && (pass + 1 >= set_.coulomb_solves || coulomb_holds())) break;
       if (guessed) pass = -1;  // the same first solve again, the wrong guesses bounded
+      else guess_.assign(points_.size(), {kBounded, kBounded});  // Coulomb's passes: bounded, as without the guess
       restore_state();
       if (desc_.base >= 0) drive_fingers();
     }

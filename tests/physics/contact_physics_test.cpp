@@ -107,7 +107,9 @@ TEST(OdeCoulombSolves, OneSolvePerStepLetsTheWedgedPegSlide) {
 // bounded problem's own (that problem's solution is unique). So a grasp with the guess and one
 // without end in the same pose to rounding — the cube's box pinch (flat faces: held points well
 // inside their friction, and slipping ones at their bound, both guessed) within 1e-12 m, where
-// its two solves' rounding left 1e-15 m (accepting a free axis's friction unchecked: 1.3e-10 m).
+// its two solves' rounding left 1e-15 m (accepting a free axis's friction unchecked: 1.3e-10 m);
+// the peg wedged in a V-groove (steps solved again for Coulomb's law) within 1e-12 m, where
+// rounding left 2e-15 m (unchecked: 5e-11 m).
 TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
   const auto engine = Registry::global().create<Engine>("ode");
   const Scenario s = load_scenario(test::scenario("cube"));
@@ -119,6 +121,16 @@ TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
   const Pose guessed = final_pose("1"), bounded = final_pose("0");
   EXPECT_LT((guessed.translation() - bounded.translation()).norm(), 1e-12);
   EXPECT_LT((guessed.linear() - bounded.linear()).norm(), 1e-10);
+  // the wedged peg (μ 0.8 in the 30° V-groove): steps solved again for Coulomb's law
+  test::TempDir dir;
+  const FingerPair vv = v_groove_fingers(dir);
+  Scenario peg = load_scenario(test::scenario("peg"));
+  peg.material.mu_finger_object = 0.8;
+  auto offset_mm = [&](const char* guess) {
+    return peg_offset_after_grasp_mm(test::simulator_for(*engine, peg, vv, {{"guess_friction", guess}}), peg);
+  };
+  const double wedged_guessed = offset_mm("1"), wedged_bounded = offset_mm("0");
+  EXPECT_LT(std::abs(wedged_guessed - wedged_bounded), 1e-9) << "mm";
 }
 
 // A 2 mm wall, 50 g, standing on the plate, pinched on its faces by flat block fingers whose
