@@ -2,9 +2,12 @@
 // its ContactQuery for the manifold of every touching pair and makes each point a contact joint
 // with Coulomb friction bounds (step()); with friction_patch_deg set, where a pair's points form
 // a patch, the patch carries their friction as one joint and a torsion motor (plan_friction).
-// ODE's own collision (geoms, spaces, dCollide) is not used. The world is stepped with dWorldStep (the direct solver): with QuickStep the pinched object
-// and both fingers drift sideways together, and QuickStep reorders constraints with ODE's
-// global random generator, which would make results depend on the thread schedule.
+// A step's first solve starts from last step's friction, checked (guess_friction), which makes
+// it cheaper and leaves its solution what it is.
+// ODE's own collision (geoms, spaces, dCollide) is not used. The world is stepped with
+// dWorldStep (the direct solver): with QuickStep the pinched object and both fingers drift
+// sideways together, and QuickStep reorders constraints with ODE's global random generator,
+// which would make results depend on the thread schedule.
 #include <ode/ode.h>
 
 #include <cstdarg>
