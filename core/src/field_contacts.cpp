@@ -175,11 +175,8 @@ double motion_bound(const Pose& X0, const Pose& X, const Sphere& s) {
   const double tr = (X0.linear().transpose() * X.linear()).trace();
   return (X * s.c - X0 * s.c).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * s.r;
 }
-// The sphere of a field's samples: its sample tree's root.
-Sphere samples_sphere(const SolidField& f) {
-  if (f.nodes().empty()) return {Vec3::Zero(), f.sample_radius_m()};
-  return {f.nodes()[0].centre_B, f.nodes()[0].radius_m};
-}
+// The sphere of a field's samples: its sample tree's root (a field always has samples).
+Sphere samples_sphere(const SolidField& f) { return {f.nodes()[0].centre_B, f.nodes()[0].radius_m}; }
 
 bool FieldContactQuery::reuse(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, double tolerance_m,
                               std::vector<ContactPoint>& out) {

@@ -412,7 +412,6 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
   f->samples_ = merge_samples(surface_samples(mesh, set.sample_spacing_m), set.sample_spacing_m);
   if (f->samples_.empty()) throw InputError("contact geometry: the mesh has no triangle of non-zero area");
   mark_edge_samples(mesh, std::max(set.sample_spacing_m, 5 * set.voxel_m), f->samples_);
-  for (const SurfaceSample& smp : f->samples_) f->sample_radius_m_ = std::max(f->sample_radius_m_, smp.p_B.norm());
   f->nodes_.reserve(2 * f->samples_.size() / kLeaf + 2);
   build_tree(f->samples_, 0, static_cast<int>(f->samples_.size()), f->nodes_);
   return f;

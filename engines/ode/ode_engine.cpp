@@ -215,6 +215,7 @@ class OdeWorld final : public World {
     warm_bounds();
     plan_friction();
     guess_friction();
+    int wrong_guesses = 0;
     for (int pass = 0;; ++pass) {
       for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
       for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
@@ -222,7 +223,7 @@ class OdeWorld final : public World {
       solved_bound_N_ = bound_N_;  // coulomb_holds sets the next solve's
       read_forces();
       dJointGroupEmpty(contact_group_);
-      const bool guessed = pass == 0 && guess_failed();
+      const bool guessed = pass == 0 && guess_failed(wrong_guesses);
       if (!guessed && (pass + 1 >= set_.coulomb_solves || coulomb_holds())) break;
       if (guessed) pass = -1;  // the same first solve again, the wrong guesses bounded
       else guess_.assign(points_.size(), {kBounded, kBounded});  // Coulomb's passes: bounded, as without the guess
@@ -346,7 +347,7 @@ class OdeWorld final : public World {
       ct.surface.bounce_vel = 0.01;
     }
     ct.surface.mu = pyramid ? desc_.mu_between(p.body_a, p.body_b) : bound_N_[i];  // a coefficient, or a force limit (N)
-    if (!pyramid && role_[i] == kOwn && (guess_[i][0] != kBounded || guess_[i][1] != kBounded)) {
+    if (guess_[i][0] != kBounded || guess_[i][1] != kBounded) {  // only points with a bound and friction of their own
       // guess_friction's: per axis a row without bounds (μ = ∞), no row (its force applied), or
       // a bounded one; dContactMu2 (in ODE 0.16 the same flag as dContactAxisDep) gives each
       // axis its own rows
@@ -718,7 +719,6 @@ class OdeWorld final : public World {
   Vec3 axis(std::size_t i, int k) const { return k == 0 ? dir1_[i] : Vec3(points_[i].n_W.cross(dir1_[i])); }
   void guess_friction() {
     guess_.assign(points_.size(), {kBounded, kBounded});
-    guesses_failed_ = 0;
     if (!set_.guess_friction) return;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;
@@ -733,11 +733,13 @@ class OdeWorld final : public World {
       }
     }
   }
+  // A fixed axis's friction, as the sign of its bound along the axis (0: the axis has a row).
+  static double fixed_sign(signed char g) { return g == kAtPlus ? 1.0 : g == kAtMinus ? -1.0 : 0.0; }
   // A fixed axis's friction, on body a (the bound along the axis, its sign guessed).
   Vec3 fixed_friction(std::size_t i) const {
     Vec3 f = Vec3::Zero();
     for (int k = 0; k < 2; ++k)
-      if (guess_[i][k] == kAtPlus || guess_[i][k] == kAtMinus) f += (guess_[i][k] == kAtPlus ? 1.0 : -1.0) * bound_N_[i] * axis(i, k);
+      if (const double sign = fixed_sign(guess_[i][k]); sign != 0) f += sign * bound_N_[i] * axis(i, k);
     return f;
   }
   void apply_fixed_friction(std::size_t i, dBodyID a, dBodyID b) {
@@ -746,22 +748,23 @@ class OdeWorld final : public World {
     if (a) dBodyAddForceAtPos(a, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
     if (b) dBodyAddForceAtPos(b, -f.x(), -f.y(), -f.z(), p.x(), p.y(), p.z());
   }
-  bool guess_failed() {
+  // wrong_guesses: the step's count so far
+  bool guess_failed(int& wrong_guesses) {
     bool failed = false;
     for (std::size_t i = 0; i < points_.size(); ++i) {
-      if (!jointed_[i] || role_[i] != kOwn || bound_N_[i] < 0) continue;
+      if (!jointed_[i]) continue;
       for (int k = 0; k < 2; ++k) {
         const signed char g = guess_[i][k];
         if (g == kBounded) continue;
         const Vec3 d = axis(i, k);
         const bool holds = g == kFree ? std::abs(contacts_[i].f_a_W.dot(d)) <= bound_N_[i]
-                                      : (g == kAtPlus ? 1.0 : -1.0) * slip_velocity(points_[i]).dot(d) <= 0;
+                                      : fixed_sign(g) * slip_velocity(points_[i]).dot(d) <= 0;
         if (holds) continue;
         guess_[i][k] = kBounded;
         failed = true;
       }
     }
-    if (failed && ++guesses_failed_ >= 2) guess_.assign(points_.size(), {kBounded, kBounded});
+    if (failed && ++wrong_guesses >= 2) guess_.assign(points_.size(), {kBounded, kBounded});
     return failed;
   }
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),
@@ -801,7 +804,6 @@ class OdeWorld final : public World {
   std::vector<double> solved_bound_N_;  // per point: the bound of the solve last taken
   std::vector<int> match_;              // per point: last step's point it continues (last_), or -1
   std::vector<std::array<signed char, 2>> guess_;  // per point and friction axis: guess_friction's
-  int guesses_failed_ = 0;                         // this step's
   std::vector<SavedBody> saved_;
   std::vector<Patch> patches_;
   std::vector<std::size_t> members_;      // the patches' points, patch after patch

@@ -47,7 +47,6 @@ class SolidField {
   const std::vector<SampleNode>& nodes() const { return nodes_; }  ///< nodes_[0] is the root
   const Aabb& bounds() const { return bounds_; }
   /// The largest distance of a sample from the solid's origin (bounds how far samples move).
-  double sample_radius_m() const { return sample_radius_m_; }
   const FieldSettings& settings() const { return settings_; }
   /// A cheap lower bound of the signed distance φ(p_B) (coarse field, or the bounding box).
   double lower_bound(const Vec3& p_B) const;
@@ -101,7 +100,6 @@ class SolidField {
   Aabb bounds_;
   std::vector<SurfaceSample> samples_;
   std::vector<SampleNode> nodes_;
-  double sample_radius_m_ = 0;
   // coarse dense field: values at cell centres origin + h·(i+½, j+½, k+½)
   Vec3 coarse_origin_ = Vec3::Zero();
   double coarse_h_ = 0;
