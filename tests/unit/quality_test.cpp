@@ -10,6 +10,10 @@
 #include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/quality.hpp"
 
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
 using namespace ff;
 
 namespace {
@@ -78,6 +82,38 @@ double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double 
 }
 
 // Four contacts on each of two opposite faces (x = ±a) of a box, pushing inwards.
+// ε the textbook way, as the reference: the whole 6-D hull of the primitive wrenches at once,
+// joggled ("QJ": inputs moved by ~1e-11, so Qhull never needs to merge facets and never fails
+// on nearly flat sets), and the nearest of all its facets.
+double epsilon_by_whole_hull(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
+  std::vector<double> points;
+  for (const auto& c : contacts) {
+    const Vec3 n = c.n.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
+    for (int k = 0; k < edges; ++k) {
+      const double a = 2 * std::numbers::pi * k / edges;
+      const Vec3 f = n + mu * (std::cos(a) * t1 + std::sin(a) * t2), tau = c.p_m.cross(f) / r;
+      points.insert(points.end(), {f.x(), f.y(), f.z(), tau.x(), tau.y(), tau.z()});
+    }
+  }
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  FILE* devnull = std::fopen("/dev/null", "w");
+  qh_zero(qh, devnull);
+  char options[] = "qhull QJ";
+  double eps = -1;  // the reference's own failure shows as a mismatch
+  if (qh_new_qhull(qh, 6, static_cast<int>(points.size() / 6), points.data(), False, options, nullptr, devnull) == 0) {
+    eps = 1e9;
+    facetT* facet;
+    FORALLfacets eps = std::min(eps, -facet->offset);
+    eps = std::max(eps, 0.0);
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  std::fclose(devnull);
+  return eps;
+}
+
 std::vector<WrenchContact> box_pinch(double a, double s) {
   std::vector<WrenchContact> c;
   for (double sx : {-1.0, 1.0})
@@ -160,6 +196,52 @@ TEST(QualityW, SymmetricPinchMatchesDirectComputation) {
   }
   // more friction, a larger ball
   EXPECT_GT(ferrari_canny(box_pinch(0.01, 0.005), 0.8, 0.02), ferrari_canny(box_pinch(0.01, 0.005), 0.4, 0.02));
+}
+
+// Random grasps, from force closure to none: ε equals the nearest facet of the whole hull.
+TEST(QualityW, MatchesTheWholeHullOnRandomGrasps) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int closed = 0;
+  for (int trial = 0; trial < 150; ++trial) {
+    std::vector<WrenchContact> c;
+    const int count = 2 + trial % 11;
+    for (int i = 0; i < count; ++i) {
+      // points on a 10 mm sphere, normals inward and tilted at random (some push outward)
+      const Vec3 p = Vec3(u(rng), u(rng), u(rng)).normalized() * 0.01;
+      c.push_back({p, Vec3(-p.normalized() + 0.8 * Vec3(u(rng), u(rng), u(rng))).normalized()});
+    }
+    const double mu = trial % 3 == 0 ? 0.8 : 0.4;
+    const double eps = ferrari_canny(c, mu, 0.02), whole = epsilon_by_whole_hull(c, mu, 0.02, 8);
+    EXPECT_NEAR(eps, whole, 1e-8) << "trial " << trial << ", " << count << " contacts";
+    closed += whole > 1e-6;
+  }
+  EXPECT_GT(closed, 40);  // the set exercises force closure, not only its absence
+  EXPECT_LT(closed, 140);
+}
+
+// A bracket hold from the imprint fingers: 13 contacts on two nearly flat faces, 8 of them with
+// the same normal to 6 digits. Qhull's whole hull with facet merging ends in a "wide merge"
+// error on this set, which used to score this held grasp ε = 0.
+TEST(QualityW, NearlyFlatFingerFacesKeepTheirEpsilon) {
+  const std::vector<WrenchContact> c{
+      {Vec3(5.921607e-03, -3.032723e-03, -8.481220e-03), Vec3(-0.986599, -0.135950, -0.090225)},
+      {Vec3(3.674787e-03, -1.530698e-03, 1.399592e-02), Vec3(-0.934208, -0.128952, -0.332606)},
+      {Vec3(4.894329e-03, -2.948844e-03, 2.804708e-03), Vec3(-0.986599, -0.135950, -0.090227)},
+      {Vec3(4.886434e-03, 1.285494e-03, -3.391569e-03), Vec3(-0.987920, -0.127885, -0.087520)},
+      {Vec3(5.218531e-03, 2.175243e-03, -8.401362e-03), Vec3(-0.986599, -0.135950, -0.090225)},
+      {Vec3(4.444423e-03, -2.708637e-03, 7.447090e-03), Vec3(-0.987920, -0.127885, -0.087520)},
+      {Vec3(5.275338e-03, -2.890931e-03, -1.512583e-03), Vec3(-0.986599, -0.135950, -0.090225)},
+      {Vec3(5.459650e-03, -1.728105e-03, -5.286025e-03), Vec3(-0.986599, -0.135950, -0.090225)},
+      {Vec3(-1.151244e-03, -2.223789e-03, 1.320380e-02), Vec3(0.987921, 0.127885, 0.087509)},
+      {Vec3(-1.042000e-03, -2.241867e-03, 1.220977e-02), Vec3(0.987921, 0.127885, 0.087509)},
+      {Vec3(2.571577e-04, -3.256472e-03, -9.586672e-04), Vec3(0.987921, 0.127885, 0.087509)},
+      {Vec3(3.487089e-04, -3.276841e-03, -1.954260e-03), Vec3(0.987921, 0.127885, 0.087509)},
+      {Vec3(8.122786e-04, -3.621832e-03, -6.675603e-03), Vec3(0.987921, 0.127885, 0.087509)}};
+  const double eps = ferrari_canny(c, 0.4, 0.06), whole = epsilon_by_whole_hull(c, 0.4, 0.06, 8);
+  EXPECT_GT(whole, 0.01);
+  EXPECT_NEAR(eps, whole, 1e-8);
+  EXPECT_LE(eps, epsilon_by_directions(c, 0.4, 0.06, 8) + 1e-12);  // any direction bounds ε from above
 }
 
 TEST(QualityT, BlockMatchesClosedFormAndRoundMatchesPiD3) {
