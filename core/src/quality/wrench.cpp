@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <string>
 
 extern "C" {
 #include <libqhull_r/qhull_ra.h>
@@ -111,6 +112,41 @@ std::vector<int> start_points(const std::vector<Wrench>& w) {
   return chosen;
 }
 
+// One Qhull computation: its state, its messages sent to /dev/null, freed whatever happened.
+class QhullRun {
+ public:
+  QhullRun() : devnull_(std::fopen("/dev/null", "w"), &std::fclose) { qh_zero(&qh_, devnull_.get()); }
+  ~QhullRun() {
+    qh_freeqhull(&qh_, !qh_ALL);
+    int curlong = 0, totlong = 0;
+    qh_memfreeshort(&qh_, &curlong, &totlong);
+  }
+  QhullRun(const QhullRun&) = delete;
+  QhullRun& operator=(const QhullRun&) = delete;
+  /// The hull of `count` points (Qhull keeps pointers into them); false on a Qhull error.
+  bool hull(double* points, int count, const char* options) {
+    std::string command = std::string("qhull ") + options;
+    return qh_new_qhull(&qh_, kDim, count, points, False, command.data(), nullptr, devnull_.get()) == 0;
+  }
+  qhT* qh() { return &qh_; }
+
+ private:
+  qhT qh_;
+  std::unique_ptr<FILE, int (*)(FILE*)> devnull_;
+};
+
+// The hull's facet nearest the origin and its signed distance d (negative: the origin is
+// beyond it). Facet planes are normal·x + offset = 0 with the hull on the negative side.
+facetT* nearest_facet(qhT* qh, double& d) {
+  facetT* facet;
+  facetT* nearest = nullptr;
+  d = std::numeric_limits<double>::infinity();
+  FORALLfacets {
+    if (-facet->offset < d) d = -facet->offset, nearest = facet;
+  }
+  return nearest;
+}
+
 // Steps 2–4 of the file's comment on a started hull. Plain data only from here on: a Qhull error
 // longjmps back into this function. Returns false on such an error.
 bool expand_to_nearest_facet(qhT* qh, double* all, int count, char* used, double* eps) {
@@ -120,12 +156,8 @@ bool expand_to_nearest_facet(qhT* qh, double* all, int count, char* used, double
     return false;
   }
   for (;;) {
-    facetT* facet;
-    facetT* nearest = nullptr;
-    double d = std::numeric_limits<double>::infinity();
-    FORALLfacets {  // plane: normal·x + offset = 0, the hull on its negative side
-      if (-facet->offset < d) d = -facet->offset, nearest = facet;
-    }
+    double d;
+    facetT* nearest = nearest_facet(qh, d);
     int farthest = -1;
     double reach = d + kBeyond;
     for (int i = 0; i < count; ++i) {
@@ -147,22 +179,11 @@ bool expand_to_nearest_facet(qhT* qh, double* all, int count, char* used, double
 // ε from the hull of all points at once, joggled ("QJ": inputs moved by ~1e-11 so that no facet
 // needs merging). The fallback for sets on which the incremental hull hits a precision error.
 double nearest_facet_of_joggled_hull(double* all, int count) {
-  qhT qh_qh;
-  qhT* qh = &qh_qh;
-  std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
-  qh_zero(qh, devnull.get());
-  char options[] = "qhull QJ";
-  double eps = 0.0;
-  if (qh_new_qhull(qh, kDim, count, all, False, options, nullptr, devnull.get()) == 0) {
-    eps = std::numeric_limits<double>::infinity();
-    facetT* facet;
-    FORALLfacets eps = std::min(eps, -facet->offset);
-    if (!std::isfinite(eps) || eps < 0) eps = 0.0;
-  }
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
-  return eps;
+  QhullRun run;
+  if (!run.hull(all, count, "QJ")) return 0.0;
+  double d;
+  nearest_facet(run.qh(), d);
+  return std::isfinite(d) && d > 0 ? d : 0.0;
 }
 
 }  // namespace
@@ -185,18 +206,13 @@ double ferrari_canny(const std::vector<WrenchContact>& contacts, double mu, doub
     first.insert(first.end(), &all[static_cast<std::size_t>(kDim * i)], &all[static_cast<std::size_t>(kDim * i)] + kDim);
   }
 
-  qhT qh_qh;
-  qhT* qh = &qh_qh;
-  std::unique_ptr<FILE, int (*)(FILE*)> devnull(std::fopen("/dev/null", "w"), &std::fclose);
-  qh_zero(qh, devnull.get());
-  char options[] = "qhull";
   double eps = 0.0;
-  bool done = qh_new_qhull(qh, kDim, static_cast<int>(start.size()), first.data(), False, options, nullptr,
-                           devnull.get()) == 0 &&
-              expand_to_nearest_facet(qh, all.data(), count, used.data(), &eps);
-  qh_freeqhull(qh, !qh_ALL);
-  int curlong = 0, totlong = 0;
-  qh_memfreeshort(qh, &curlong, &totlong);
+  bool done = false;
+  {
+    QhullRun run;
+    done = run.hull(first.data(), static_cast<int>(start.size()), "") &&
+           expand_to_nearest_facet(run.qh(), all.data(), count, used.data(), &eps);
+  }
   if (!done) eps = nearest_facet_of_joggled_hull(all.data(), count);
   return eps;
 }
