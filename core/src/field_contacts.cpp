@@ -85,8 +85,18 @@ class FieldContactQuery final : public ContactQuery {
     bool valid = false;
     Pose X_FS = Pose::Identity();
     std::vector<int> near;
-    std::vector<double> phi;  // each near sample's φ when listed
-    double clear_m = 0;       // every sample not listed was at least this far outside (≥ 0)
+    std::vector<double> phi;   // each near sample's φ when listed
+    std::vector<Vec3> p_F;     // and where it was in the field's frame
+    double clear_m = 0;        // every sample not listed was at least this far outside (≥ 0)
+    // The same, region by region: a tree node that the walk culled, or a leaf it visited, and
+    // how far outside that node's unlisted samples were at least. A region that has moved less
+    // than its clearance / kLipschitz keeps them outside; a large body turning a little moves
+    // its far side a lot, which clear_m alone (the whole body's motion) must assume everywhere.
+    struct Region {
+      int node;
+      double clear_m;
+    };
+    std::vector<Region> regions;
   };
   void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
@@ -171,10 +181,17 @@ struct Sphere {
   Vec3 c = Vec3::Zero();
   double r = 0;
 };
-double motion_bound(const Pose& X0, const Pose& X, const Sphere& s) {
-  const double tr = (X0.linear().transpose() * X.linear()).trace();
-  return (X * s.c - X0 * s.c).norm() + std::sqrt(std::max(0.0, 3.0 - tr)) * s.r;
-}
+// The motion from X0 to X, ready to bound many spheres: X c − X0 c = D c + dt.
+struct Motion {
+  Motion(const Pose& X0, const Pose& X)
+      : D(X.linear() - X0.linear()), dt(X.translation() - X0.translation()),
+        rot(std::sqrt(std::max(0.0, 3.0 - (X0.linear().transpose() * X.linear()).trace()))) {}
+  double of(const Vec3& c, double r) const { return (D * c + dt).norm() + rot * r; }
+  Mat3 D;
+  Vec3 dt;
+  double rot;  // ‖R − R0‖₂
+};
+double motion_bound(const Pose& X0, const Pose& X, const Sphere& s) { return Motion(X0, X).of(s.c, s.r); }
 // The sphere of a field's samples: its sample tree's root (a field always has samples).
 Sphere samples_sphere(const SolidField& f) { return {f.nodes()[0].centre_B, f.nodes()[0].radius_m}; }
 
@@ -280,14 +297,25 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
   };
   Vec3 g_F;
-  // how much any sample's φ can have fallen since the list was made
-  const double fall = list.valid ? kLipschitz * motion_bound(list.X_FS, X_FS, samples_sphere(s)) : margin;
-  if (fall < list.clear_m) {
+  // Whether every sample not listed is still outside: at once when the whole body has moved
+  // less than the nearest of them allows, else region by region.
+  auto unlisted_outside = [&] {
+    if (!list.valid) return false;
+    const Motion m(list.X_FS, X_FS);
+    const SampleNode& root = s.nodes()[0];
+    if (kLipschitz * m.of(root.centre_B, root.radius_m) < list.clear_m) return true;
+    for (const NearList::Region& r : list.regions) {
+      const SampleNode& n = s.nodes()[static_cast<std::size_t>(r.node)];
+      if (kLipschitz * m.of(n.centre_B, n.radius_m) >= r.clear_m) return false;
+    }
+    return true;
+  };
+  if (unlisted_outside()) {
     for (std::size_t k = 0; k < list.near.size(); ++k) {
-      // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
-      if (list.phi[k] - fall > kSkipSlack_m) continue;
       const int i = list.near[k];
       const Vec3 p_F = X_FS * s.samples()[i].p_B;
+      // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
+      if (list.phi[k] - kLipschitz * (p_F - list.p_F[k]).norm() > kSkipSlack_m) continue;
       const double phi = probe.phi_gradient(p_F, g_F);
       take_if_inside(i, phi, p_F, g_F);
     }
@@ -297,6 +325,8 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   list.X_FS = X_FS;
   list.near.clear();
   list.phi.clear();
+  list.p_F.clear();
+  list.regions.clear();
   // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
   // interpolant is above the margin
   const double reach = margin + voxel;
@@ -304,29 +334,50 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   // bound less a voxel (the interpolant's undershoot), a probed sample its φ. Bodies apart keep
   // their empty list until they have moved that far, not only the margin.
   double clear = std::numeric_limits<double>::infinity();
+  // The leaf being visited (its samples come right after cannot_reach passed it) and the
+  // clearance of its unlisted samples so far.
+  int leaf = -1;
+  double leaf_clear = std::numeric_limits<double>::infinity();
+  auto close_leaf = [&] {
+    if (leaf >= 0 && leaf_clear < std::numeric_limits<double>::infinity()) list.regions.push_back({leaf, leaf_clear});
+    leaf = -1;
+    leaf_clear = std::numeric_limits<double>::infinity();
+  };
+  auto unlisted = [&](double clear_m) {
+    clear = std::min(clear, clear_m);
+    leaf_clear = std::min(leaf_clear, clear_m);
+  };
+  const SampleNode* nodes = s.nodes().data();
   auto cannot_reach = [&](const SampleNode& n) {
+    close_leaf();
     const double lb = f.lower_bound(X_FS * n.centre_B) - n.radius_m;
-    if (lb <= reach) return false;
+    if (lb <= reach) {
+      if (n.left < 0) leaf = static_cast<int>(&n - nodes);
+      return false;
+    }
     clear = std::min(clear, lb - voxel);
+    list.regions.push_back({static_cast<int>(&n - nodes), lb - voxel});
     return true;
   };
   auto probe_sample = [&](int i) {
     const Vec3 p_F = X_FS * s.samples()[i].p_B;
     // the coarse bound first: one array read against the fine field's eight
     if (const double lb = f.lower_bound(p_F); lb > reach) {
-      clear = std::min(clear, lb - voxel);
+      unlisted(lb - voxel);
       return;
     }
     const double phi = probe.phi_gradient(p_F, g_F);
     if (phi >= margin) {
-      clear = std::min(clear, phi);
+      unlisted(phi);
       return;
     }
     list.near.push_back(i);
     list.phi.push_back(phi);
+    list.p_F.push_back(p_F);
     take_if_inside(i, phi, p_F, g_F);
   };
   s.for_each_sample(cannot_reach, probe_sample, stack_);
+  close_leaf();
   list.clear_m = clear;
 }
 

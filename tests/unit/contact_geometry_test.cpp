@@ -303,6 +303,35 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
   EXPECT_GE(touching, 390);  // the comparison is of real contacts, not of empty lists
 }
 
+// The same while a cylinder pressed 0.2 mm into the slab slides steadily across it (0.03 mm a
+// step) and turns about the vertical (0.02° a step, about its middle): the slab's far corners
+// move 4× further than the contact does, so the list is kept by regions near the contact, not
+// by the whole slab's motion, and new slab samples keep coming under the cylinder.
+TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFindsWhileAPartSlidesAndTurns) {
+  const ModelDesc d = fixture_and_object();
+  const auto model = contact_model_for(
+      d, {slab_field(),
+          cached_solid_field(make_cylinder_mesh(0.008, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
+                             FieldSettings{})});
+  auto reused = model->make_query();
+  int touching = 0;
+  for (int step = 0; step < 200; ++step) {
+    const double y = -0.003 + 0.00003 * step, yaw = 0.02 * std::numbers::pi / 180 * step;
+    const Pose X_WO = make_pose(Vec3(0.005, y, 0.008 - 0.0002), Vec3(0, 0, yaw));
+    const std::vector<Pose> X_WB = {Pose::Identity(), X_WO};
+    std::vector<ContactPoint> a, b;
+    reused->find(X_WB, false, a);
+    model->make_query()->find(X_WB, false, b);
+    ASSERT_EQ(a.size(), b.size()) << "step " << step;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
+      ASSERT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
+    }
+    touching += !a.empty();
+  }
+  EXPECT_EQ(touching, 200);
+}
+
 // find_tracked (sdk/contact.hpp): a pair's points carried with its bodies while they have moved
 // less than the tolerance relative to each other, and found afresh beyond it. A 10 mm cube
 // pressed 0.1 mm into a slab (and into the ground plane): moved 4 µm further in and 3 µm
