@@ -28,6 +28,7 @@ class LeafTable {
  public:
   using Leaf = openvdb::FloatGrid::TreeType::LeafNodeType;
   static constexpr int kDim = static_cast<int>(Leaf::DIM);
+  static constexpr int kLog2 = static_cast<int>(Leaf::LOG2DIM);
 
   void build(const openvdb::FloatGrid& grid) {
     std::vector<const Leaf*> all;
@@ -40,35 +41,57 @@ class LeafTable {
     }
     origin_ = lo;
     for (int a = 0; a < 3; ++a) n_[a] = (hi[a] - lo[a]) / kDim + 1;
-    table_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], nullptr);
-    for (const Leaf* l : all) table_[slot(l->origin())] = l;
+    // Each leaf's voxel buffer, read once here: the grid is built in memory and never changed
+    // after, so the buffer stays where it is (LeafBuffer::data() checks for out-of-core
+    // loading at every call, and is not inlined).
+    data_.assign(static_cast<std::size_t>(n_[0]) * n_[1] * n_[2], nullptr);
+    for (const Leaf* l : all) data_[slot(l->origin())] = l->buffer().data();
     // where the tree has no leaf its value is a tile's (or the background), one value over the
     // leaf's whole block: read through the accessor once, here
-    tile_.assign(table_.size(), 0.0f);
+    tile_.assign(data_.size(), 0.0f);
     auto acc = grid.getConstAccessor();
     for (int i = 0; i < n_[0]; ++i)
       for (int j = 0; j < n_[1]; ++j)
         for (int k = 0; k < n_[2]; ++k) {
           const openvdb::Coord c = origin_.offsetBy(i * kDim, j * kDim, k * kDim);
           const std::size_t s = slot(c);
-          if (!table_[s]) tile_[s] = acc.getValue(c);
+          if (!data_[s]) tile_[s] = acc.getValue(c);
         }
-  }
-  // The leaf holding voxel c, or nullptr where the tree has no leaf (a tile: read through the
-  // accessor).
-  const Leaf* leaf(const openvdb::Coord& c) const {
-    const std::size_t s = slot(c);
-    return s == kOutside ? nullptr : table_[s];
   }
   // Voxel c's value if c lies in the table's box (from its leaf, or its block's tile value).
   bool value(const openvdb::Coord& c, float& v) const {
     const std::size_t s = slot(c);
     if (s == kOutside) return false;
-    const Leaf* l = table_[s];
-    v = l ? l->buffer().data()[Leaf::coordToOffset(c)] : tile_[s];
+    const float* d = data_[s];
+    v = d ? d[Leaf::coordToOffset(c)] : tile_[s];
     return true;
   }
-  std::size_t memory_bytes() const { return table_.size() * (sizeof(const Leaf*) + sizeof(float)); }
+  // The 8 voxel values of the cell whose lowest corner is voxel c, v[i][j][k] at c + (i, j, k),
+  // when all 8 lie in the table's box: per axis the cell's two voxels lie in one leaf or in two
+  // neighbouring ones, so the (up to 8) leaves come from two indices per axis.
+  bool cell(const openvdb::Coord& c, double v[2][2][2]) const {
+    int leaf[3][2], local[3][2];
+    for (int a = 0; a < 3; ++a) {
+      const int x = c[a] - origin_[a];
+      if (x < 0 || ((x + 1) >> kLog2) >= n_[a]) return false;
+      leaf[a][0] = x >> kLog2;
+      local[a][0] = x & (kDim - 1);
+      leaf[a][1] = (x + 1) >> kLog2;
+      local[a][1] = (x + 1) & (kDim - 1);
+    }
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) {
+        const std::size_t row = (static_cast<std::size_t>(leaf[0][i]) * n_[1] + leaf[1][j]) * n_[2];
+        const int ij = (local[0][i] << (2 * kLog2)) | (local[1][j] << kLog2);
+        for (int k = 0; k < 2; ++k) {
+          const std::size_t s = row + leaf[2][k];
+          const float* d = data_[s];
+          v[i][j][k] = d ? d[ij | local[2][k]] : tile_[s];
+        }
+      }
+    return true;
+  }
+  std::size_t memory_bytes() const { return data_.size() * (sizeof(const float*) + sizeof(float)); }
 
  private:
   static constexpr std::size_t kOutside = static_cast<std::size_t>(-1);
@@ -82,8 +105,8 @@ class LeafTable {
   }
   openvdb::Coord origin_;  // the lowest leaf origin (voxels)
   int n_[3] = {0, 0, 0};   // leaves per axis
-  std::vector<const Leaf*> table_;
-  std::vector<float> tile_;  // per slot without a leaf: the tree's value there
+  std::vector<const float*> data_;  // per slot: its leaf's voxels (coordToOffset order), or null
+  std::vector<float> tile_;         // per slot without a leaf: the tree's value there
 };
 
 struct SolidField::Grids {
@@ -112,19 +135,10 @@ struct SolidField::Probe::Impl {
     const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
     return openvdb::tools::BoxSampler::sample(*this, ijk);
   }
-  // The 8 voxel values of the cell at c. When the cell lies within one leaf (7 in 8 per axis)
-  // they are read from that leaf's buffer in one go.
+  // The 8 voxel values of the cell at c: from the leaf table, or through the accessor where the
+  // cell reaches beyond the table's box.
   void corners(const openvdb::Coord& c, double v[2][2][2]) const {
-    constexpr int kMask = Leaf::DIM - 1;
-    if ((c.x() & kMask) < kMask && (c.y() & kMask) < kMask && (c.z() & kMask) < kMask)
-      if (const Leaf* leaf = leaves.leaf(c)) {
-        const float* d = leaf->buffer().data() + Leaf::coordToOffset(c);
-        constexpr int sx = 1 << (2 * Leaf::LOG2DIM), sy = 1 << Leaf::LOG2DIM;
-        for (int i = 0; i < 2; ++i)
-          for (int j = 0; j < 2; ++j)
-            for (int k = 0; k < 2; ++k) v[i][j][k] = d[i * sx + j * sy + k];
-        return;
-      }
+    if (leaves.cell(c, v)) return;
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
         for (int k = 0; k < 2; ++k) v[i][j][k] = getValue(c.offsetBy(i, j, k));
@@ -420,11 +434,13 @@ std::shared_ptr<const SolidField> SolidField::build(const TriMesh& mesh, const F
 double SolidField::lower_bound(const Vec3& p) const {
   int c[3];
   for (int a = 0; a < 3; ++a) {
-    c[a] = static_cast<int>(std::floor((p[a] - coarse_origin_[a]) * coarse_inv_h_));
-    if (c[a] < 0 || c[a] >= coarse_n_[a]) {
+    const double x = (p[a] - coarse_origin_[a]) * coarse_inv_h_;
+    // x < 0 and x ≥ n are outside the dense box, and inside it floor(x) is the truncation
+    if (!(x >= 0) || x >= coarse_n_[a]) {
       // outside the dense box: the solid lies inside its bounding box
       return (bounds_.min - p).cwiseMax(p - bounds_.max).cwiseMax(0.0).norm();
     }
+    c[a] = static_cast<int>(x);
   }
   return coarse_[(static_cast<std::size_t>(c[0]) * coarse_n_[1] + c[1]) * coarse_n_[2] + c[2]];
 }

@@ -164,6 +164,44 @@ TEST(SolidField, SampleDensityDoesNotDependOnTheTriangulation) {
   }
 }
 
+// φ and its gradient come from one read of a cell's 8 voxels through the leaf table
+// (solid_field.cpp), which must give the voxels OpenVDB's sampler reads one by one: everywhere
+// in and around a solid, and at the cells that straddle two, four or eight of the grid's
+// 8³-voxel leaves (1 in 8 per axis).
+TEST(SolidField, OneCellReadGivesWhatTheSamplerReads) {
+  const TriMesh m = make_box_mesh(Vec3(0.01, 0.005, 0.02));
+  const FieldSettings set;
+  const auto f = SolidField::build(m, set);
+  SolidField::Probe probe(*f);
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1), frac(0, 1);
+  std::uniform_int_distribution<int> pick(0, 3);
+  const double h = set.voxel_m;
+  int straddling = 0;
+  for (int i = 0; i < 20000; ++i) {
+    // near the surface (within the fine band) or anywhere around the box
+    Vec3 p = i % 2 ? Vec3(0.012 * u(rng), 0.007 * u(rng), 0.022 * u(rng))
+                   : Vec3(u(rng) > 0 ? 0.01 : -0.01, 0.005 * u(rng), 0.02 * u(rng)) + 0.0004 * Vec3(u(rng), u(rng), u(rng));
+    if (i % 4 == 0) {
+      // move p into a cell whose lowest voxel is the last of its leaf on some axes
+      const int axes = pick(rng);
+      for (int a = 0; a < 3; ++a) {
+        if (!(axes & (1 << a)) && axes != 3) continue;
+        const double q = std::floor(p[a] / h);
+        const double last = q - std::fmod(std::fmod(q, 8.0) + 8.0, 8.0) + 7;  // the leaf's last voxel on that axis
+        p[a] = (last + frac(rng)) * h;
+      }
+      ++straddling;
+    }
+    Vec3 g;
+    const double one_read = probe.phi_gradient(p, g);
+    // OpenVDB's sampler interpolates in float (the grid's value type): 1e-9 m is its rounding
+    // on values below the band's width; a voxel read from the wrong place is off by microns
+    ASSERT_NEAR(one_read, probe.phi(p), 1e-9) << p.transpose();
+  }
+  EXPECT_GT(straddling, 4000);
+}
+
 TEST(SolidField, LowerBoundNeverExceedsTheDistance) {
   const TriMesh m = make_box_mesh(Vec3(0.01, 0.005, 0.02));
   const auto f = SolidField::build(m, FieldSettings{});
