@@ -299,6 +299,25 @@ ModelDesc fixture_and_object() {
 std::shared_ptr<const SolidField> slab_field() {
   return cached_solid_field(make_box_mesh(Vec3(0.03, 0.03, 0.005), make_pose(Vec3(0, 0, -0.005), Vec3::Zero())), FieldSettings{});
 }
+// The slab and a free cylinder of radius r, 20 mm long, its axis along x.
+std::shared_ptr<const ContactModel> slab_and_cylinder(double r) {
+  return contact_model_for(fixture_and_object(),
+                           {slab_field(), cached_solid_field(make_cylinder_mesh(r, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
+                                                             FieldSettings{})});
+}
+// A reused query's contacts at X_WB against a fresh query's, to the bit; returns whether any.
+bool same_as_a_fresh_query(const ContactModel& model, ContactQuery& reused, const std::vector<Pose>& X_WB, int step) {
+  std::vector<ContactPoint> a, b;
+  reused.find(X_WB, false, a);
+  model.make_query()->find(X_WB, false, b);
+  EXPECT_EQ(a.size(), b.size()) << "step " << step;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    EXPECT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
+    EXPECT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
+    EXPECT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
+  }
+  return !a.empty();
+}
 }  // namespace
 
 // A query reused step after step (it keeps near lists of the samples close to the other field,
@@ -306,17 +325,13 @@ std::shared_ptr<const SolidField> slab_field() {
 // pressed into a slab wanders in steps of 0.005–0.05 mm and 0.005–0.05° (a held part, and one
 // sliding) and, every 40 steps, jumps 2 mm (the lists must be rebuilt).
 TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
-  const ModelDesc d = fixture_and_object();
-  const auto model = contact_model_for(
-      d, {slab_field(),
-          cached_solid_field(make_cylinder_mesh(0.01, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
-                             FieldSettings{})});
+  const auto model = slab_and_cylinder(0.01);
   auto reused = model->make_query();
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
   Pose X_WO = make_pose(Vec3(0, 0, 0.01 - 0.0002), Vec3::Zero());
-  int compared = 0, touching = 0;
-  for (int step = 0; step < 400; ++step) {
+  int touching = 0;
+  for (int step = 0; step < 400 && !HasFailure(); ++step) {
     const double scale = step % 2 ? 5e-5 : 5e-6;  // m and rad per step, alternating
     Pose dX = make_pose(scale * Vec3(u(rng), u(rng), 0.2 * u(rng)), scale * Vec3(u(rng), u(rng), u(rng)));
     if (step % 40 == 39) dX.translation().x() += 0.002;
@@ -324,20 +339,8 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
     if (X_WO.translation().x() > 0.01) X_WO.translation().x() -= 0.02;
     // keep it pressed 0.1–0.3 mm into the slab
     X_WO.translation().z() = std::clamp(X_WO.translation().z(), 0.0097, 0.0099);
-    const std::vector<Pose> X_WB = {Pose::Identity(), X_WO};
-    std::vector<ContactPoint> a, b;
-    reused->find(X_WB, false, a);
-    model->make_query()->find(X_WB, false, b);
-    ASSERT_EQ(a.size(), b.size()) << "step " << step;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
-      ASSERT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
-      ASSERT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
-    }
-    ++compared;
-    touching += !a.empty();
+    touching += same_as_a_fresh_query(*model, *reused, {Pose::Identity(), X_WO}, step);
   }
-  EXPECT_EQ(compared, 400);
   EXPECT_GE(touching, 390);  // the comparison is of real contacts, not of empty lists
 }
 
@@ -346,26 +349,12 @@ TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFinds) {
 // move 4× further than the contact does, so the list is kept by regions near the contact, not
 // by the whole slab's motion, and new slab samples keep coming under the cylinder.
 TEST(FieldContacts, AReusedQueryFindsWhatAFreshOneFindsWhileAPartSlidesAndTurns) {
-  const ModelDesc d = fixture_and_object();
-  const auto model = contact_model_for(
-      d, {slab_field(),
-          cached_solid_field(make_cylinder_mesh(0.008, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
-                             FieldSettings{})});
+  const auto model = slab_and_cylinder(0.008);
   auto reused = model->make_query();
   int touching = 0;
-  for (int step = 0; step < 200; ++step) {
+  for (int step = 0; step < 200 && !HasFailure(); ++step) {
     const double y = -0.003 + 0.00003 * step, yaw = 0.02 * std::numbers::pi / 180 * step;
-    const Pose X_WO = make_pose(Vec3(0.005, y, 0.008 - 0.0002), Vec3(0, 0, yaw));
-    const std::vector<Pose> X_WB = {Pose::Identity(), X_WO};
-    std::vector<ContactPoint> a, b;
-    reused->find(X_WB, false, a);
-    model->make_query()->find(X_WB, false, b);
-    ASSERT_EQ(a.size(), b.size()) << "step " << step;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      ASSERT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
-      ASSERT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
-    }
-    touching += !a.empty();
+    touching += same_as_a_fresh_query(*model, *reused, {Pose::Identity(), make_pose(Vec3(0.005, y, 0.008 - 0.0002), Vec3(0, 0, yaw))}, step);
   }
   EXPECT_EQ(touching, 200);
 }
