@@ -115,6 +115,15 @@ struct SolidField::Grids {
   double voxel = 0;
 };
 
+// ⌊x⌋ for |x| < 2³¹ (voxel indices: 400 km at 0.2 mm), without std::floor's generic code
+// (x86-64 without SSE4.1 has no rounding instruction): truncate, then step down below zero.
+namespace {
+int floor_int(double x) {
+  const int t = static_cast<int>(x);
+  return t - (x < static_cast<double>(t));
+}
+}  // namespace
+
 struct SolidField::Probe::Impl {
   using Leaf = LeafTable::Leaf;
   using ValueType = float;  // for OpenVDB's sampler, which reads voxels through getValue below
@@ -146,7 +155,7 @@ struct SolidField::Probe::Impl {
   // The trilinear interpolant and its own gradient, from the 8 voxels of p's cell.
   double sample_with_gradient(const Vec3& p, Vec3& g) {
     const Vec3 q = p * inv_voxel;
-    const openvdb::Coord c(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), static_cast<int>(std::floor(q.z())));
+    const openvdb::Coord c(floor_int(q.x()), floor_int(q.y()), floor_int(q.z()));
     const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
     double v[2][2][2];
     corners(c, v);
