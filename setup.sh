@@ -57,7 +57,7 @@ cmake --build build -j2
 case "$job" in
   main)
     # The main job: design IFM fingers for the paper's bracket on the default engine (ODE), with
-    # a budget that finishes in under 2 minutes on 2 cores (measured 2026-12-21: 74 s with the sweeps, replays and report). The fingers and the report land in
+    # a budget that finishes in under 2 minutes on 2 cores (measured 2026-12-21: 64 s with the sweeps, replays and report). The fingers and the report land in
     # results/bracket-ifm/ (left.stl, right.stl, design.json, journal.jsonl, convergence.svg,
     # alignment/, replays/, report/). A killed run continues with: build/fingerforge design --resume results/bracket-ifm
     build/fingerforge validate scenarios/bracket/scenario.yaml
