@@ -15,8 +15,9 @@
 //   4. else add the wrench farthest along u to the hull (Qhull's incremental step) and go to 2.
 // Every round adds a point, so it ends; on the bracket's holds it takes ~8 rounds and ~18
 // points, and agrees with the full hull to 1e-14 where the full hull succeeds.
-#include <csetjmp>
+#include <algorithm>
 #include <cmath>
+#include <csetjmp>
 #include <cstdio>
 #include <limits>
 #include <memory>
