@@ -330,12 +330,11 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
   // interpolant is above the margin
   const double reach = margin + voxel;
-  // How far outside every sample not listed is (clear_m): a culled node's samples at least its
-  // bound less a voxel (the interpolant's undershoot), a probed sample its φ. Bodies apart keep
-  // their empty list until they have moved that far, not only the margin.
-  double clear = std::numeric_limits<double>::infinity();
-  // The leaf being visited (its samples come right after cannot_reach passed it) and the
-  // clearance of its unlisted samples so far.
+  // How far outside each region's unlisted samples are: a culled node's at least its bound less
+  // a voxel (the interpolant's undershoot), a probed sample its φ. The nearest of them is the
+  // list's clear_m: bodies apart keep their empty list until they have moved that far, not
+  // only the margin. The leaf being visited (its samples come right after cannot_reach passed
+  // it) gathers the clearance of its unlisted samples so far.
   int leaf = -1;
   double leaf_clear = std::numeric_limits<double>::infinity();
   auto close_leaf = [&] {
@@ -343,10 +342,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     leaf = -1;
     leaf_clear = std::numeric_limits<double>::infinity();
   };
-  auto unlisted = [&](double clear_m) {
-    clear = std::min(clear, clear_m);
-    leaf_clear = std::min(leaf_clear, clear_m);
-  };
+  auto unlisted = [&](double clear_m) { leaf_clear = std::min(leaf_clear, clear_m); };
   const SampleNode* nodes = s.nodes().data();
   auto cannot_reach = [&](const SampleNode& n) {
     close_leaf();
@@ -355,7 +351,6 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
       if (n.left < 0) leaf = static_cast<int>(&n - nodes);
       return false;
     }
-    clear = std::min(clear, lb - voxel);
     list.regions.push_back({static_cast<int>(&n - nodes), lb - voxel});
     return true;
   };
@@ -378,7 +373,8 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   };
   s.for_each_sample(cannot_reach, probe_sample, stack_);
   close_leaf();
-  list.clear_m = clear;
+  list.clear_m = std::numeric_limits<double>::infinity();
+  for (const NearList::Region& r : list.regions) list.clear_m = std::min(list.clear_m, r.clear_m);
 }
 
 void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {

@@ -25,9 +25,9 @@ GraspRecord record(Outcome o, const std::string& reason = "") {
   return r;
 }
 
-// The support function of the primitive wrenches, minimized over many directions: an upper
-// bound of ε that converges to it — a direct computation independent of Qhull.
-double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
+// The primitive wrenches as QUALITY-INDICES.md defines them: per contact, the edges of its
+// friction cone for a unit normal force, torques about the centre of mass divided by r.
+std::vector<Eigen::Matrix<double, 6, 1>> primitive_wrenches(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
   std::vector<Eigen::Matrix<double, 6, 1>> w;
   for (const auto& c : contacts) {
     const Vec3 n = c.n.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
@@ -39,6 +39,13 @@ double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double 
       w.push_back(v);
     }
   }
+  return w;
+}
+
+// The support function of the primitive wrenches, minimized over many directions: an upper
+// bound of ε that converges to it — a direct computation independent of Qhull.
+double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
+  const std::vector<Eigen::Matrix<double, 6, 1>> w = primitive_wrenches(contacts, mu, r, edges);
   auto h = [&](const Eigen::Matrix<double, 6, 1>& u) {
     double m = -1e9;
     for (const auto& v : w) m = std::max(m, u.dot(v));
@@ -81,20 +88,12 @@ double epsilon_by_directions(const std::vector<WrenchContact>& contacts, double 
   return std::max(0.0, best);
 }
 
-// Four contacts on each of two opposite faces (x = ±a) of a box, pushing inwards.
 // ε the textbook way, as the reference: the whole 6-D hull of the primitive wrenches at once,
 // joggled ("QJ": inputs moved by ~1e-11, so Qhull never needs to merge facets and never fails
 // on nearly flat sets), and the nearest of all its facets.
 double epsilon_by_whole_hull(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
   std::vector<double> points;
-  for (const auto& c : contacts) {
-    const Vec3 n = c.n.normalized(), t1 = n.unitOrthogonal(), t2 = n.cross(t1);
-    for (int k = 0; k < edges; ++k) {
-      const double a = 2 * std::numbers::pi * k / edges;
-      const Vec3 f = n + mu * (std::cos(a) * t1 + std::sin(a) * t2), tau = c.p_m.cross(f) / r;
-      points.insert(points.end(), {f.x(), f.y(), f.z(), tau.x(), tau.y(), tau.z()});
-    }
-  }
+  for (const auto& w : primitive_wrenches(contacts, mu, r, edges)) points.insert(points.end(), w.data(), w.data() + 6);
   qhT qh_qh;
   qhT* qh = &qh_qh;
   FILE* devnull = std::fopen("/dev/null", "w");
@@ -114,6 +113,7 @@ double epsilon_by_whole_hull(const std::vector<WrenchContact>& contacts, double 
   return eps;
 }
 
+// Four contacts on each of two opposite faces (x = ±a) of a box, pushing inwards.
 std::vector<WrenchContact> box_pinch(double a, double s) {
   std::vector<WrenchContact> c;
   for (double sx : {-1.0, 1.0})

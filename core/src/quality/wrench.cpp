@@ -47,6 +47,8 @@ namespace {
 
 constexpr int kDim = 6;
 using Wrench = Eigen::Matrix<double, kDim, 1>;
+// A vector of wrenches is Qhull's point array as it is: kDim coordinates per point, contiguous.
+static_assert(sizeof(Wrench) == kDim * sizeof(double));
 
 // A wrench set whose points lie within this distance of a 5-D affine subspace is flat: its ε
 // is below this, i.e. nothing (held grasps score 1e-3 to 1e-1), and Qhull cannot start on it.
@@ -191,20 +193,18 @@ double nearest_facet_of_joggled_hull(double* all, int count) {
 
 double ferrari_canny(const std::vector<WrenchContact>& contacts, double mu, double torque_radius_m, int edges) {
   if (contacts.empty() || torque_radius_m <= 0) return 0.0;
-  const std::vector<Wrench> w = primitive_wrenches(contacts, mu, torque_radius_m, edges);
+  std::vector<Wrench> w = primitive_wrenches(contacts, mu, torque_radius_m, edges);  // Qhull keeps pointers into it
   const int count = static_cast<int>(w.size());
   if (count < kDim + 1) return 0.0;  // fewer than a 6-simplex: no hull around the origin
   const std::vector<int> start = start_points(w);
   if (start.empty()) return 0.0;  // flat: no 6-D force closure
 
-  std::vector<double> all(static_cast<std::size_t>(count) * kDim);  // Qhull keeps pointers into it
-  for (int i = 0; i < count; ++i)
-    for (int k = 0; k < kDim; ++k) all[static_cast<std::size_t>(kDim * i + k)] = w[static_cast<std::size_t>(i)][k];
+  double* all = w.front().data();
   std::vector<double> first;
   std::vector<char> used(static_cast<std::size_t>(count), 0);
   for (int i : start) {
     used[static_cast<std::size_t>(i)] = 1;
-    first.insert(first.end(), &all[static_cast<std::size_t>(kDim * i)], &all[static_cast<std::size_t>(kDim * i)] + kDim);
+    first.insert(first.end(), w[static_cast<std::size_t>(i)].data(), w[static_cast<std::size_t>(i)].data() + kDim);
   }
 
   double eps = 0.0;
@@ -212,9 +212,9 @@ double ferrari_canny(const std::vector<WrenchContact>& contacts, double mu, doub
   {
     QhullRun run;
     done = run.hull(first.data(), static_cast<int>(start.size()), "") &&
-           expand_to_nearest_facet(run.qh(), all.data(), count, used.data(), &eps);
+           expand_to_nearest_facet(run.qh(), all, count, used.data(), &eps);
   }
-  if (!done) eps = nearest_facet_of_joggled_hull(all.data(), count);
+  if (!done) eps = nearest_facet_of_joggled_hull(all, count);
   return eps;
 }
 
