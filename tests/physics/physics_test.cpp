@@ -169,6 +169,61 @@ TEST_P(EnginePhysics, InclineUsesTheObjectFixtureCoefficientOfItsPair) {
   EXPECT_NEAR(2 * s / (t * t), a_expected, 0.15 * a_expected) << "slid " << s * 1e3 << " mm";
 }
 
+// A cube let go while it slides on a level slab has only its friction μmg against it: it stops
+// after v²/(2μg), in v/(μg), and then stays where it stopped — friction brings a part to rest,
+// it never pushes it back. The cube is pushed by the gripper's left finger (the base moving at
+// 0.1 m/s, the finger at its open stop, its face flat on the cube's whole side so that the push
+// cannot tip it) and let go when the base stops; the right finger is 31 mm away.
+TEST_P(EnginePhysics, ACubeLetGoWhileSlidingStopsAfterVSquaredOverTwoMuGAndStaysThere) {
+  const double mu = 0.4, v_push = 0.1;
+  // the fingers 0.5 mm above the slab, the left finger's face 1 mm from the cube's
+  const Pose X_WT = make_pose(Vec3(0, 0, 0.0005), Vec3::Zero());
+  std::vector<Pose> X = pinch_poses(X_WT, make_pose(Vec3(-0.001, 0, 0.015), Vec3::Zero()));
+  X[4] = X[2] * make_pose(Vec3(0.05, 0, -0.05), Vec3::Zero());
+  ModelDesc d = cube_pinch(X);
+  d.material = {mu, mu, mu, 0};
+  const std::unique_ptr<World> w = engine_->compile(d)->make_world();
+  w->reset(X);
+  w->set_finger_motor(0, 50);
+  w->set_base_velocity(Vec3(v_push, 0, 0), Vec3::Zero());
+  for (int i = 0; i < 60; ++i) w->step();  // touches after 10 ms, then 50 ms of pushing
+  w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
+  auto touches_finger = [&] {
+    for (const Contact& c : w->contacts())
+      if ((c.body_a == 1 && c.body_b == 3) || (c.body_a == 3 && c.body_b == 1)) return true;
+    return false;
+  };
+  // let go: the first step after which the finger no longer touches the cube
+  int t_release = 0;
+  do {
+    w->step();
+    ++t_release;
+  } while (touches_finger() && t_release < 100);
+  ASSERT_LT(t_release, 100) << "the finger did not let the cube go";
+  const BodyState released = w->body_state(1);
+  const double v0 = released.v_WB.x();
+  ASSERT_GT(v0, 0.5 * v_push) << "the push did not set the cube sliding";
+  // slide until it stops (its speed under 1 mm/s), at most 0.2 s
+  int steps = 0;
+  while (w->body_state(1).v_WB.norm() > 1e-3 && steps < 200) {
+    w->step();
+    ++steps;
+  }
+  const double t_stop = 0.001 * steps;
+  const double slid = w->body_state(1).X_WB.translation().x() - released.X_WB.translation().x();
+  EXPECT_NEAR(t_stop, v0 / (mu * g), 0.1 * v0 / (mu * g)) << "from " << v0 << " m/s";
+  EXPECT_NEAR(slid, v0 * v0 / (2 * mu * g), 0.1 * v0 * v0 / (2 * mu * g)) << "from " << v0 << " m/s";
+  // and then at rest for half a second: not pushed back, not creeping on
+  const Vec3 p_stop = w->body_state(1).X_WB.translation();
+  double fastest = 0;
+  for (int i = 0; i < 500; ++i) {
+    w->step();
+    fastest = std::max(fastest, w->body_state(1).v_WB.norm());
+  }
+  EXPECT_LT((w->body_state(1).X_WB.translation() - p_stop).norm(), 5e-5) << "moved after it had stopped";
+  EXPECT_LT(fastest, 2e-3) << "moved after it had stopped";
+}
+
 TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
   ModelDesc d;
   d.time_step_s = 0.001;
