@@ -190,7 +190,7 @@ TEST_P(EnginePhysics, ACubeLetGoWhileSlidingStopsAfterVSquaredOverTwoMuGAndStays
   w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
   auto touches_finger = [&] {
     for (const Contact& c : w->contacts())
-      if ((c.body_a == 1 && c.body_b == 3) || (c.body_a == 3 && c.body_b == 1)) return true;
+      if ((c.body_a == 1 && c.body_b == d.finger_left) || (c.body_a == d.finger_left && c.body_b == 1)) return true;
     return false;
   };
   // let go: the first step after which the finger no longer touches the cube
