@@ -42,6 +42,7 @@ struct Settings {
   int coulomb_solves;         // at most this many solves of a step with contacts (1: no re-solve)
   double patch_angle_rad;     // friction per patch of points whose normals lie within this (0: per point)
   bool guess_friction;        // a step's first solve starts from last step's friction (checked: guess_failed)
+  bool guess_pressed;         // and a point pressed last step, its friction guessed, is pressed again (the same check)
 };
 
 const std::vector<SettingSpec<Settings>>& settings_table() {
@@ -53,7 +54,8 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m},
                                          {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
                                          {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},
-                                         {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction}};
+                                         {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction},
+                                         {"guess_pressed", "1", 0, 1, 1, &Settings::guess_pressed}};
     add_shared_settings(t);
     return t;
   }();
@@ -226,7 +228,7 @@ class OdeWorld final : public World {
       const bool guessed = pass == 0 && guess_failed(wrong_guesses);
       if (!guessed && (pass + 1 >= set_.coulomb_solves || coulomb_holds())) break;
       if (guessed) pass = -1;  // the same first solve again, the wrong guesses bounded
-      else guess_.assign(points_.size(), {kBounded, kBounded});  // Coulomb's passes: bounded, as without the guess
+      else clear_guesses();  // Coulomb's passes: bounded, as without the guess
       restore_state();
       if (desc_.base >= 0) drive_fingers();
     }
@@ -313,6 +315,7 @@ class OdeWorld final : public World {
     query_->find_tracked(X_WB_, true, set_.contact_tracking_m, points_);
     // joint feedback must keep its address through the step: sized before any joint is made
     feedback_.assign(points_.size(), dJointFeedback{});
+    pressed_fb_.assign(3 * points_.size(), dJointFeedback{});
     reversed_.assign(points_.size(), false);
     jointed_.assign(points_.size(), false);
     for (const ContactPoint& p : points_) {
@@ -333,6 +336,11 @@ class OdeWorld final : public World {
     const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
     if (!dyn1 && !dyn2) return;
     jointed_[i] = true;
+    if (pressed_[i]) {
+      add_pressed_rows(p, i, b1, b2);
+      apply_fixed_friction(i, dyn1 ? b1 : nullptr, dyn2 ? b2 : nullptr);
+      return;
+    }
     dContact ct{};
     for (int a = 0; a < 3; ++a) {
       ct.geom.pos[a] = p.p_W[a];
@@ -371,11 +379,53 @@ class OdeWorld final : public World {
     reversed_[i] = b1 == nullptr;
   }
 
+  // A point guessed pressed (guess_friction): its normal and its free friction axes as rows
+  // without bounds, each one of ODE's distance joints (dJointCreateDBall: one row, no bounds)
+  // between the point on body a and a point kLever_m behind it on b along the row's direction.
+  // Its Jacobian is the contact joint's row at the point (the lever lies along the direction, so
+  // its moment about b's centre has no component along it); the normal row gets the contact
+  // joint's right-hand side (ERP times the depth below the surface layer) and CFM, a friction row
+  // none and the world's CFM, as in ODE's contact joint. ODE's direct solver factors such rows in
+  // one go, where a contact joint's normal row (force ≥ 0) is taken one at a time.
+  static constexpr double kLever_m = 0.1;
+  void add_pressed_rows(const ContactPoint& p, std::size_t i, dBodyID b1, dBodyID b2) {
+    // a joint's first body must be one: with a the world, the rows are b's, directions reversed
+    const bool swap = b1 == nullptr;
+    dBodyID first = swap ? b2 : b1, second = swap ? nullptr : b2;
+    const double sign = swap ? -1.0 : 1.0;
+    const double depth = std::max(0.0, p.depth_m - set_.surface_layer_m);
+    for (int r = 0; r < 3; ++r) {
+      if (r > 0 && guess_[i][r - 1] != kFree) continue;  // a fixed axis: its force is applied
+      const Vec3 d = sign * (r == 0 ? p.n_W : axis(i, r - 1));
+      const Vec3 behind = p.p_W - kLever_m * d;
+      dJointID j = dJointCreateDBall(world_, contact_group_);
+      dJointAttach(j, first, second);
+      dJointSetDBallAnchor1(j, p.p_W.x(), p.p_W.y(), p.p_W.z());
+      dJointSetDBallAnchor2(j, behind.x(), behind.y(), behind.z());
+      dJointSetDBallDistance(j, kLever_m + (r == 0 ? depth : 0.0));
+      dJointSetDBallParam(j, dParamERP, r == 0 ? set_.contact_erp : 0.0);
+      dJointSetDBallParam(j, dParamCFM, r == 0 ? set_.contact_cfm : set_.cfm);
+      dJointSetFeedback(j, &pressed_fb_[3 * i + static_cast<std::size_t>(r)]);
+    }
+    reversed_[i] = swap;
+  }
+  Vec3 pressed_force_on_first(std::size_t i) const {
+    Vec3 f = Vec3::Zero();
+    for (int r = 0; r < 3; ++r) {
+      if (r > 0 && guess_[i][r - 1] != kFree) continue;
+      const dJointFeedback& fb = pressed_fb_[3 * i + static_cast<std::size_t>(r)];
+      f += Vec3(fb.f1[0], fb.f1[1], fb.f1[2]);
+    }
+    return f;
+  }
+
   void read_forces() {
     raw_fn_.assign(contacts_.size(), 0.0);
     for (std::size_t i = 0; i < contacts_.size() && i < feedback_.size(); ++i) {
-      contacts_[i].f_a_W = jointed_[i] ? Vec3((reversed_[i] ? -1.0 : 1.0) * Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]))
-                                       : Vec3(Vec3::Zero());
+      const Vec3 f1 = !jointed_[i] ? Vec3(Vec3::Zero())
+                      : pressed_[i] ? pressed_force_on_first(i)
+                                    : Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
+      contacts_[i].f_a_W = (reversed_[i] ? -1.0 : 1.0) * f1;
       raw_fn_[i] = contacts_[i].f_a_W.dot(points_[i].n_W);
       if (jointed_[i]) contacts_[i].f_a_W += fixed_friction(i);  // across the normal: raw_fn_ is the same
     }
@@ -719,6 +769,7 @@ class OdeWorld final : public World {
   Vec3 axis(std::size_t i, int k) const { return k == 0 ? dir1_[i] : Vec3(points_[i].n_W.cross(dir1_[i])); }
   void guess_friction() {
     guess_.assign(points_.size(), {kBounded, kBounded});
+    pressed_.assign(points_.size(), 0);
     if (!set_.guess_friction) return;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;
@@ -731,7 +782,17 @@ class OdeWorld final : public World {
         else if (std::abs(c) < kInside * r.bound_N)
           guess_[i][k] = kFree;
       }
+      // pressed last step, with both friction axes guessed: pressed again (add_pressed_rows),
+      // checked as the friction is (its normal force not negative). Not with restitution, whose
+      // bounce the contact joint's row carries.
+      pressed_[i] = set_.guess_pressed && desc_.material.restitution <= 0 && r.fn_N > kPressed_N && guess_[i][0] != kBounded &&
+                    guess_[i][1] != kBounded;
     }
+  }
+  static constexpr double kPressed_N = 1e-3;
+  void clear_guesses() {
+    guess_.assign(points_.size(), {kBounded, kBounded});
+    pressed_.assign(points_.size(), 0);
   }
   // A fixed axis's friction, as the sign of its bound along the axis (0: the axis has a row).
   static double fixed_sign(signed char g) { return g == kAtPlus ? 1.0 : g == kAtMinus ? -1.0 : 0.0; }
@@ -761,10 +822,16 @@ class OdeWorld final : public World {
                                       : fixed_sign(g) * slip_velocity(points_[i]).dot(d) <= 0;
         if (holds) continue;
         guess_[i][k] = kBounded;
+        pressed_[i] = 0;
+        failed = true;
+      }
+      // a row without bounds may pull: then the point is a contact joint again
+      if (pressed_[i] && raw_fn_[i] < 0) {
+        pressed_[i] = 0;
         failed = true;
       }
     }
-    if (failed && ++wrong_guesses >= 2) guess_.assign(points_.size(), {kBounded, kBounded});
+    if (failed && ++wrong_guesses >= 2) clear_guesses();
     return failed;
   }
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),
@@ -804,6 +871,8 @@ class OdeWorld final : public World {
   std::vector<double> solved_bound_N_;  // per point: the bound of the solve last taken
   std::vector<int> match_;              // per point: last step's point it continues (last_), or -1
   std::vector<std::array<signed char, 2>> guess_;  // per point and friction axis: guess_friction's
+  std::vector<char> pressed_;                      // per point: guessed pressed (add_pressed_rows)
+  std::vector<dJointFeedback> pressed_fb_;         // per point: its pressed rows' (normal, axis 1, axis 2)
   std::vector<SavedBody> saved_;
   std::vector<Patch> patches_;
   std::vector<std::size_t> members_;      // the patches' points, patch after patch

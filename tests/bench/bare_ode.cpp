@@ -3,23 +3,40 @@
 // 50 g on a ground plane, two 10 × 10 × 50 mm box fingers on slider joints of a kinematic
 // base, the same step (1 ms, dWorldStep), contact parameters (dContactApprox1, μ 0.4, soft
 // ERP 0.2, CFM 1e-6), motor (50 N, 0.1 m/s) and phases as the framework's defaults
-// (scenario.hpp ProtocolSpec): approach 20 mm at 0.1 m/s, close until both fingers rest
-// (< 2 mm/s, at most 1 s), lift 50 mm at 0.1 m/s, hold 0.5 s. Each finger touches after
-// 7.5 mm of travel, as in the bracket scenario. What a grasp costs when the engine does
-// everything: the framework's perturbed bracket IFM grasp is measured against it.
+// (scenario.hpp ProtocolSpec) with the framework's timing (grasp.cpp): approach 20 mm and lift
+// 50 mm at 0.1 m/s, each with the base's cosine velocity ramps of 50 ms at both ends (250 and
+// 550 steps); close, the fingers opening during the approach, until both fingers have moved
+// less than 2 mm/s for 20 steps and 20 ms have passed (at most 1 s); hold 0.5 s. Each finger
+// touches after 7.5 mm of travel, as in the bracket scenario. What a grasp costs when the
+// engine does everything: the framework's perturbed bracket IFM grasp is measured against it.
 #include "bare_ode.hpp"
 
 #include <ode/ode.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <numbers>
 
 namespace ff::bench {
 namespace {
 
-constexpr double kDt = 0.001, kMu = 0.4, kForce = 50, kSpeed = 0.1, kRest = 0.002;
+constexpr double kDt = 0.001, kMu = 0.4, kForce = 50, kSpeed = 0.1, kRest = 0.002, kRamp = 0.05;
 constexpr int kMaxContacts = 8;
+
+// Distance covered after t along a move of d at top speed v with cosine velocity ramps of kRamp
+// at both ends: the framework's base profile (grasp.cpp SmoothMove), written out here because
+// this file uses no fingerforge code. Its duration is d / v + kRamp.
+double ramped_distance(double d, double v, double t) {
+  const double T = d / v + kRamp;
+  auto ramp = [&](double u) { return v / 2 * (u - kRamp / std::numbers::pi * std::sin(std::numbers::pi * u / kRamp)); };
+  if (t <= 0) return 0;
+  if (t >= T) return d;
+  if (t < kRamp) return ramp(t);
+  if (t > T - kRamp) return d - ramp(T - t);
+  return v * kRamp / 2 + v * (t - kRamp);
+}
 
 struct Pinch {
   dWorldID world = dWorldCreate();
@@ -107,24 +124,34 @@ BareGrasp bare_ode_box_pinch() {
   {
     Pinch w;
     end_phase(0);
-    auto steps = [&](double vz, double motor, int n) {
-      dBodySetLinearVel(w.base, 0, 0, vz);
-      for (int i = 0; i < n; ++i, ++g.steps) w.step(motor);
+    // the base moved by dz (signed) on the ramped profile, the finger motors at `motor`
+    auto move = [&](double dz, double motor) {
+      const double d = std::abs(dz), sign = dz < 0 ? -1 : 1;
+      const long n = static_cast<long>(std::ceil((d / kSpeed + kRamp) / kDt));
+      for (long i = 0; i < n; ++i, ++g.steps) {
+        const double v = (ramped_distance(d, kSpeed, (i + 1) * kDt) - ramped_distance(d, kSpeed, i * kDt)) / kDt;
+        dBodySetLinearVel(w.base, 0, 0, sign * v);
+        w.step(motor);
+      }
+      dBodySetLinearVel(w.base, 0, 0, 0);
     };
-    steps(-kSpeed, 0, static_cast<int>(std::lround(0.02 / kSpeed / kDt)));  // approach
+    move(-0.02, -kSpeed);  // approach, the fingers held open
     end_phase(1);
-    dBodySetLinearVel(w.base, 0, 0, 0);
-    for (int i = 0; i < 1000; ++i) {  // close until both fingers rest
+    double q_prev[2] = {dJointGetSliderPosition(w.slider[0]), dJointGetSliderPosition(w.slider[1])};
+    for (int i = 0, still = 0; i < 1000; ++i) {  // close until both fingers rest
       w.step(kSpeed);
       ++g.steps;
-      if (i > 10 && std::abs(dJointGetSliderPositionRate(w.slider[0])) < kRest &&
-          std::abs(dJointGetSliderPositionRate(w.slider[1])) < kRest)
-        break;
+      const double q[2] = {dJointGetSliderPosition(w.slider[0]), dJointGetSliderPosition(w.slider[1])};
+      const double qd = std::max(std::abs(q[0] - q_prev[0]), std::abs(q[1] - q_prev[1])) / kDt;
+      q_prev[0] = q[0];
+      q_prev[1] = q[1];
+      still = qd < kRest ? still + 1 : 0;
+      if (still >= 20 && (i + 1) * kDt > 0.02) break;
     }
     end_phase(2);
-    steps(kSpeed, kSpeed, static_cast<int>(std::lround(0.05 / kSpeed / kDt)));  // lift
+    move(0.05, kSpeed);  // lift
     end_phase(3);
-    steps(0, kSpeed, static_cast<int>(std::lround(0.5 / kDt)));  // hold
+    for (long i = 0; i < std::lround(0.5 / kDt); ++i, ++g.steps) w.step(kSpeed);  // hold
     end_phase(4);
     g.object_lifted_m = dBodyGetPosition(w.object)[2] - 0.015;
   }

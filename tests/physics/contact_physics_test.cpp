@@ -133,6 +133,40 @@ TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
   EXPECT_LT(std::abs(wedged_guessed - wedged_bounded), 1e-9) << "mm";
 }
 
+// ODE's pressed guess (`guess_pressed`, on by default: docs/engines.md): a point pressed last
+// step whose friction axes are both guessed takes its normal and free friction rows without
+// bounds (distance joints, factored in one go), checked after the solve (a normal force that
+// pulls makes it a contact joint again). Where the check passes, the solution is the bounded
+// problem's own, so the grasp ends where it ends with every normal row bounded, to rounding:
+// the cube's box pinch (held on flat faces, resting on the plate) and the peg wedged in the
+// V-groove (its steps solved again for Coulomb's law).
+TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const Scenario s = load_scenario(test::scenario("cube"));
+  auto final_pose = [&](const char* pressed, const char* layer_mm) {
+    const GraspRecord r =
+        test::simulator_for(*engine, s, base_fingers(s), {{"guess_pressed", pressed}, {"surface_layer_mm", layer_mm}}).run(s.X_OT_nominal);
+    EXPECT_EQ(r.outcome, Outcome::Success) << r.reason;
+    return r.X_TO_final;
+  };
+  // with the default surface layer the pressed points rest within it; without one, every pressed
+  // point is below the surface and its normal row corrects the depth (ERP), as a contact joint's
+  for (const char* layer_mm : {"0.05", "0"}) {
+    const Pose pressed = final_pose("1", layer_mm), bounded = final_pose("0", layer_mm);
+    EXPECT_LT((pressed.translation() - bounded.translation()).norm(), 1e-12) << "surface layer " << layer_mm << " mm";
+    EXPECT_LT((pressed.linear() - bounded.linear()).norm(), 1e-10) << "surface layer " << layer_mm << " mm";
+  }
+  test::TempDir dir;
+  const FingerPair vv = v_groove_fingers(dir);
+  Scenario peg = load_scenario(test::scenario("peg"));
+  peg.material.mu_finger_object = 0.8;
+  auto offset_mm = [&](const char* guess) {
+    return peg_offset_after_grasp_mm(test::simulator_for(*engine, peg, vv, {{"guess_pressed", guess}}), peg);
+  };
+  const double wedged_pressed = offset_mm("1"), wedged_bounded = offset_mm("0");
+  EXPECT_LT(std::abs(wedged_pressed - wedged_bounded), 1e-9) << "mm";
+}
+
 // A 2 mm wall, 50 g, standing on the plate, pinched on its faces by flat block fingers whose
 // faces are tilted against it by 0°, 4° and 8° about the approach axis and about the jaw axis.
 // At F = 2 N and μ = 0.4 the friction capacity 2μF = 1.6 N is over three times the weight
