@@ -448,6 +448,11 @@ int bench_bare(int n) {
   const std::map<std::string, std::string> unguessed{{"guess_friction", "0"}};
   const GraspSimulator no_guess = make_sim(*engine, s, object, true, unguessed);
   no_guess.nominal_record();
+  // without ODE's pressed guess (guess_pressed, on by default: docs/engines.md): the friction
+  // guessed, every normal row bounded; what taking pressed points' rows without bounds saves
+  const std::map<std::string, std::string> unpressed{{"guess_pressed", "0"}};
+  const GraspSimulator no_pressed = make_sim(*engine, s, object, true, unpressed);
+  no_pressed.nominal_record();
   // The bare row's own problem in the framework: the cube scenario made the box pinch of
   // bare_ode.cpp — a 30 mm cube of 50 g on a plate, two 10 × 10 × 50 mm block fingers, their
   // tips at the cube's mid-height, each touching after 7.5 mm of travel (open gap 45 mm) — and
@@ -470,7 +475,8 @@ int bench_bare(int n) {
   PinchRow pinch_rows[] = {{"fingerforge ode, same box pinch", make_sim(*engine, pinch, cube, false)},
                            {"  4 points per pair", make_sim(*engine, pinch4, cube, false)},
                            {"  friction per patch", make_sim(*engine, pinch, cube, false, patches)},
-                           {"  without the friction guess", make_sim(*engine, pinch, cube, false, unguessed)}};
+                           {"  without the friction guess", make_sim(*engine, pinch, cube, false, unguessed)},
+                           {"  without the pressed guess", make_sim(*engine, pinch, cube, false, unpressed)}};
   for (const PinchRow& row : pinch_rows) row.sim.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
   // the rows run beside the default one, each against its outcomes
@@ -484,7 +490,8 @@ int bench_bare(int n) {
   Variant variants[] = {{"  contacts found every step", &every_step},
                         {"  4 points per pair, one solve", &small_lcp},
                         {"  friction per patch", &per_patch},
-                        {"  without the friction guess", &no_guess}};
+                        {"  without the friction guess", &no_guess},
+                        {"  without the pressed guess", &no_pressed}};
   std::vector<double> bare, framework;
   long bare_steps = 0, framework_steps = 0;
   double lifted = 0;
@@ -524,13 +531,13 @@ int bench_bare(int n) {
     std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n", v.label, n, median(v.wall),
                 p90(v.wall), v.steps / n, v.same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f; "
-              "friction per patch: %.2f; without the friction guess: %.2f)\n",
+              "friction per patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f)\n",
               median(framework) / median(bare), median(variants[0].wall) / median(bare), median(variants[1].wall) / median(bare),
-              median(variants[2].wall) / median(bare), median(variants[3].wall) / median(bare));
+              median(variants[2].wall) / median(bare), median(variants[3].wall) / median(bare), median(variants[4].wall) / median(bare));
   std::printf("the bare row's problem (fingerforge box pinch / bare box pinch): %.2f   (4 points per pair: %.2f; friction per "
-              "patch: %.2f; without the friction guess: %.2f)\n",
+              "patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f)\n",
               median(pinch_rows[0].wall) / median(bare), median(pinch_rows[1].wall) / median(bare),
-              median(pinch_rows[2].wall) / median(bare), median(pinch_rows[3].wall) / median(bare));
+              median(pinch_rows[2].wall) / median(bare), median(pinch_rows[3].wall) / median(bare), median(pinch_rows[4].wall) / median(bare));
   // where the ratio comes from: each phase's cost per step (the bare row's place is building
   // its world; the framework's is a kept world's reset and the initial-collision check)
   std::printf("\n%-34s %8s %14s %14s %14s %14s\n", "by phase: us per step (steps)", "place_ms", "approach", "close",

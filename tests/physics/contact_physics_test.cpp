@@ -61,6 +61,14 @@ double peg_offset_after_grasp_mm(const GraspSimulator& sim, const Scenario& s) {
   EXPECT_TRUE(r.held()) << r.reason;
   return std::abs(r.X_TO_final.translation().y()) * 1e3;
 }
+// The same for the peg wedged in the groove (μ 0.8 > tan 30°: its steps solved again for
+// Coulomb's law), with these engine settings.
+double wedged_peg_offset_mm(const Engine& engine, const std::map<std::string, std::string>& settings) {
+  test::TempDir dir;
+  Scenario peg = load_scenario(test::scenario("peg"));
+  peg.material.mu_finger_object = 0.8;
+  return peg_offset_after_grasp_mm(test::simulator_for(engine, peg, v_groove_fingers(dir), settings), peg);
+}
 }  // namespace
 
 namespace {
@@ -122,14 +130,8 @@ TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
   EXPECT_LT((guessed.translation() - bounded.translation()).norm(), 1e-12);
   EXPECT_LT((guessed.linear() - bounded.linear()).norm(), 1e-10);
   // the wedged peg (μ 0.8 in the 30° V-groove): steps solved again for Coulomb's law
-  test::TempDir dir;
-  const FingerPair vv = v_groove_fingers(dir);
-  Scenario peg = load_scenario(test::scenario("peg"));
-  peg.material.mu_finger_object = 0.8;
-  auto offset_mm = [&](const char* guess) {
-    return peg_offset_after_grasp_mm(test::simulator_for(*engine, peg, vv, {{"guess_friction", guess}}), peg);
-  };
-  const double wedged_guessed = offset_mm("1"), wedged_bounded = offset_mm("0");
+  const double wedged_guessed = wedged_peg_offset_mm(*engine, {{"guess_friction", "1"}}),
+               wedged_bounded = wedged_peg_offset_mm(*engine, {{"guess_friction", "0"}});
   EXPECT_LT(std::abs(wedged_guessed - wedged_bounded), 1e-9) << "mm";
 }
 
@@ -138,8 +140,11 @@ TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
 // bounds (distance joints, factored in one go), checked after the solve (a normal force that
 // pulls makes it a contact joint again). Where the check passes, the solution is the bounded
 // problem's own, so the grasp ends where it ends with every normal row bounded, to rounding:
-// the cube's box pinch (held on flat faces, resting on the plate) and the peg wedged in the
-// V-groove (its steps solved again for Coulomb's law).
+// the cube's box pinch (held on flat faces, resting on the plate; with the default surface layer
+// and with none, where every pressed row corrects a depth) and the peg wedged in the V-groove
+// (its steps solved again for Coulomb's law). Measured 2026-12-23: 8e-17 m, 2e-16 m and 1.5e-14 m
+// apart; with the pressed rows' depth correction halved on purpose the layerless cube ends
+// 1.9e-11 m apart and this test fails.
 TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
   const auto engine = Registry::global().create<Engine>("ode");
   const Scenario s = load_scenario(test::scenario("cube"));
@@ -156,14 +161,8 @@ TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
     EXPECT_LT((pressed.translation() - bounded.translation()).norm(), 1e-12) << "surface layer " << layer_mm << " mm";
     EXPECT_LT((pressed.linear() - bounded.linear()).norm(), 1e-10) << "surface layer " << layer_mm << " mm";
   }
-  test::TempDir dir;
-  const FingerPair vv = v_groove_fingers(dir);
-  Scenario peg = load_scenario(test::scenario("peg"));
-  peg.material.mu_finger_object = 0.8;
-  auto offset_mm = [&](const char* guess) {
-    return peg_offset_after_grasp_mm(test::simulator_for(*engine, peg, vv, {{"guess_pressed", guess}}), peg);
-  };
-  const double wedged_pressed = offset_mm("1"), wedged_bounded = offset_mm("0");
+  const double wedged_pressed = wedged_peg_offset_mm(*engine, {{"guess_pressed", "1"}}),
+               wedged_bounded = wedged_peg_offset_mm(*engine, {{"guess_pressed", "0"}});
   EXPECT_LT(std::abs(wedged_pressed - wedged_bounded), 1e-9) << "mm";
 }
 
