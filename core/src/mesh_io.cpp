@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 #include <unistd.h>
 
 #include "fingerforge/sdk/error.hpp"
@@ -266,7 +267,8 @@ MeshFile parse_mesh(std::string_view bytes, const std::string& name, bool obj_hi
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open (" + std::strerror(errno) + ")");
-  if (std::filesystem::is_directory(path)) throw InputError(path.string() + ": is a folder; a file was expected");
+  std::error_code ec;  // opened, so it can be looked up; the error_code form all the same
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path.string() + ": is a folder; a file was expected");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

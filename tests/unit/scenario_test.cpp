@@ -132,6 +132,12 @@ TEST(Scenario, BadPoseLength) {
   expect_error("xyz_mm: [0, 0, 20]", "xyz_mm: [0, 20]", {"grasp.nominal.xyz_mm", "3 numbers"});
 }
 TEST(Scenario, MissingMeshFile) { expect_error("mesh: cube.scad", "mesh: nope.stl", {"object.mesh", "does not exist"}); }
+// A name the file system refuses to look up (a component longer than NAME_MAX, 255 bytes on
+// Linux) is an input error naming the field and the system's reason, not an escaping
+// std::filesystem_error (found by the scenario fuzzer, 2026-12-23)
+TEST(Scenario, MeshNameTooLongForTheFileSystem) {
+  expect_error("mesh: cube.scad", "mesh: " + std::string(300, 'a') + ".stl", {"object.mesh", "cannot be looked up", "File name too long"});
+}
 TEST(Scenario, WrongMeshExtension) { expect_error("mesh: cube.scad", "mesh: cube.step", {"object.mesh", "extension"}); }
 TEST(Scenario, BadChoice) {
   expect_error("angle_deg: 8}", "angle_deg: 8, distribution: cauchy}", {"distribution", "uniform, gaussian"});
