@@ -2,7 +2,6 @@
 
 #include <cstdlib>
 #include <sstream>
-#include <system_error>
 
 #include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -187,9 +186,9 @@ std::map<std::string, std::filesystem::path> list_gripper_presets() {
 std::filesystem::path find_gripper_preset(const std::string& name_or_file) {
   const std::filesystem::path as_file(name_or_file);
   if (as_file.extension() == ".yaml" || name_or_file.find('/') != std::string::npos) {
-    std::error_code ec;  // a name the system refuses to look up is no preset file either
-    if (!std::filesystem::is_regular_file(as_file, ec))
-      throw InputError("--gripper " + name_or_file + ": no such preset file" + (ec && ec != std::errc::no_such_file_or_directory ? " (" + ec.message() + ")" : ""));
+    // a name the system refuses to look up is no preset file either, with the system's reason
+    if (const std::string why = regular_file_problem(as_file); !why.empty())
+      throw InputError("--gripper " + name_or_file + ": no such preset file" + (why == "does not exist" ? "" : ": " + why));
     return as_file;
   }
   const auto all = list_gripper_presets();

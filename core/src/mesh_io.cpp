@@ -274,6 +274,13 @@ std::string read_file(const std::filesystem::path& path) {
   return ss.str();
 }
 
+std::string regular_file_problem(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return "";
+  const bool absent = !ec || ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory;
+  return absent ? "does not exist" : "cannot be looked up (" + ec.message() + ")";
+}
+
 MeshFile read_mesh(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));

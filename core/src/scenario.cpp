@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <iterator>
 #include <sstream>
-#include <system_error>
 
 #include "fingerforge/sdk/error.hpp"
 #include "fingerforge/mesh_io.hpp"
@@ -55,13 +54,8 @@ std::filesystem::path relative_file(Fields& f, const std::string& key, const std
     for (const auto& e : extensions) list += (list.empty() ? "" : ", ") + e;
     f.fail_key(key, "'" + s + "' has extension '" + ext + "'; one of " + list + " was expected");
   }
-  // the error_code form: a name the system refuses to look up (too long, a loop of links, no
-  // permission) is this field's error too, not an escaping filesystem_error
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) {
-    const bool absent = !ec || ec == std::errc::no_such_file_or_directory || ec == std::errc::not_a_directory;
-    f.fail_key(key, "file '" + p.string() + (absent ? "' does not exist" : "' cannot be looked up (" + ec.message() + ")"));
-  }
+  // a name the system refuses to look up is this field's error too, not an escaping filesystem_error
+  if (const std::string why = regular_file_problem(p); !why.empty()) f.fail_key(key, "file '" + p.string() + "' " + why);
   return p;
 }
 

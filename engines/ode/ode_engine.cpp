@@ -379,7 +379,7 @@ class OdeWorld final : public World {
     reversed_[i] = b1 == nullptr;
   }
 
-  // A point guessed pressed (guess_friction): its normal and its free friction axes as rows
+  // A point guessed pressed (guess_pressed): its normal and its free friction axes as rows
   // without bounds, each one of ODE's distance joints (dJointCreateDBall: one row, no bounds)
   // between the point on body a and a point kLever_m behind it on b along the row's direction.
   // Its Jacobian is the contact joint's row at the point (the lever lies along the direction, so
@@ -388,6 +388,9 @@ class OdeWorld final : public World {
   // none and the world's CFM, as in ODE's contact joint. ODE's direct solver factors such rows in
   // one go, where a contact joint's normal row (force ≥ 0) is taken one at a time.
   static constexpr double kLever_m = 0.1;
+  // Row r of pressed point i (0: the normal, 1 and 2: its friction axes) is one of its joints;
+  // a fixed friction axis has none (its force is applied).
+  bool has_pressed_row(std::size_t i, int r) const { return r == 0 || guess_[i][r - 1] == kFree; }
   void add_pressed_rows(const ContactPoint& p, std::size_t i, dBodyID b1, dBodyID b2) {
     // a joint's first body must be one: with a the world, the rows are b's, directions reversed
     const bool swap = b1 == nullptr;
@@ -395,7 +398,7 @@ class OdeWorld final : public World {
     const double sign = swap ? -1.0 : 1.0;
     const double depth = std::max(0.0, p.depth_m - set_.surface_layer_m);
     for (int r = 0; r < 3; ++r) {
-      if (r > 0 && guess_[i][r - 1] != kFree) continue;  // a fixed axis: its force is applied
+      if (!has_pressed_row(i, r)) continue;
       const Vec3 d = sign * (r == 0 ? p.n_W : axis(i, r - 1));
       const Vec3 behind = p.p_W - kLever_m * d;
       dJointID j = dJointCreateDBall(world_, contact_group_);
@@ -412,7 +415,7 @@ class OdeWorld final : public World {
   Vec3 pressed_force_on_first(std::size_t i) const {
     Vec3 f = Vec3::Zero();
     for (int r = 0; r < 3; ++r) {
-      if (r > 0 && guess_[i][r - 1] != kFree) continue;
+      if (!has_pressed_row(i, r)) continue;
       const dJointFeedback& fb = pressed_fb_[3 * i + static_cast<std::size_t>(r)];
       f += Vec3(fb.f1[0], fb.f1[1], fb.f1[2]);
     }
@@ -768,8 +771,7 @@ class OdeWorld final : public World {
   static constexpr double kInside = 0.8, kAtBound = 0.999;  // of last step's bound
   Vec3 axis(std::size_t i, int k) const { return k == 0 ? dir1_[i] : Vec3(points_[i].n_W.cross(dir1_[i])); }
   void guess_friction() {
-    guess_.assign(points_.size(), {kBounded, kBounded});
-    pressed_.assign(points_.size(), 0);
+    clear_guesses();
     if (!set_.guess_friction) return;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;

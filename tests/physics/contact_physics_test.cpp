@@ -61,13 +61,12 @@ double peg_offset_after_grasp_mm(const GraspSimulator& sim, const Scenario& s) {
   EXPECT_TRUE(r.held()) << r.reason;
   return std::abs(r.X_TO_final.translation().y()) * 1e3;
 }
-// The same for the peg wedged in the groove (μ 0.8 > tan 30°: its steps solved again for
+// The same for the peg wedged in the groove vv (μ 0.8 > tan 30°: its steps solved again for
 // Coulomb's law), with these engine settings.
-double wedged_peg_offset_mm(const Engine& engine, const std::map<std::string, std::string>& settings) {
-  test::TempDir dir;
+double wedged_peg_offset_mm(const Engine& engine, const FingerPair& vv, const std::map<std::string, std::string>& settings) {
   Scenario peg = load_scenario(test::scenario("peg"));
   peg.material.mu_finger_object = 0.8;
-  return peg_offset_after_grasp_mm(test::simulator_for(engine, peg, v_groove_fingers(dir), settings), peg);
+  return peg_offset_after_grasp_mm(test::simulator_for(engine, peg, vv, settings), peg);
 }
 }  // namespace
 
@@ -130,8 +129,10 @@ TEST(OdeFrictionGuess, TheGraspEndsWhereItEndsWithoutTheGuessToRounding) {
   EXPECT_LT((guessed.translation() - bounded.translation()).norm(), 1e-12);
   EXPECT_LT((guessed.linear() - bounded.linear()).norm(), 1e-10);
   // the wedged peg (μ 0.8 in the 30° V-groove): steps solved again for Coulomb's law
-  const double wedged_guessed = wedged_peg_offset_mm(*engine, {{"guess_friction", "1"}}),
-               wedged_bounded = wedged_peg_offset_mm(*engine, {{"guess_friction", "0"}});
+  test::TempDir dir;
+  const FingerPair vv = v_groove_fingers(dir);
+  const double wedged_guessed = wedged_peg_offset_mm(*engine, vv, {{"guess_friction", "1"}}),
+               wedged_bounded = wedged_peg_offset_mm(*engine, vv, {{"guess_friction", "0"}});
   EXPECT_LT(std::abs(wedged_guessed - wedged_bounded), 1e-9) << "mm";
 }
 
@@ -161,8 +162,10 @@ TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
     EXPECT_LT((pressed.translation() - bounded.translation()).norm(), 1e-12) << "surface layer " << layer_mm << " mm";
     EXPECT_LT((pressed.linear() - bounded.linear()).norm(), 1e-10) << "surface layer " << layer_mm << " mm";
   }
-  const double wedged_pressed = wedged_peg_offset_mm(*engine, {{"guess_pressed", "1"}}),
-               wedged_bounded = wedged_peg_offset_mm(*engine, {{"guess_pressed", "0"}});
+  test::TempDir dir;
+  const FingerPair vv = v_groove_fingers(dir);
+  const double wedged_pressed = wedged_peg_offset_mm(*engine, vv, {{"guess_pressed", "1"}}),
+               wedged_bounded = wedged_peg_offset_mm(*engine, vv, {{"guess_pressed", "0"}});
   EXPECT_LT(std::abs(wedged_pressed - wedged_bounded), 1e-9) << "mm";
 }
 

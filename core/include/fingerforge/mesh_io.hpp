@@ -39,5 +39,9 @@ void set_writes_outputs(bool on);
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
 /// Reads a whole file; InputError naming it if it cannot be opened.
 std::string read_file(const std::filesystem::path& path);
+/// Why `path` is no regular file to read: "" if it is one, "does not exist", or "cannot be
+/// looked up (the system's reason)" for a name the system refuses (too long, a loop of links,
+/// no permission). Never throws, where std::filesystem::is_regular_file(path) would.
+std::string regular_file_problem(const std::filesystem::path& path);
 
 }  // namespace ff
