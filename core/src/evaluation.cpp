@@ -17,13 +17,13 @@ Evaluation evaluate_design(const GraspSimulator& sim, const EvaluationSets& sets
                            const std::function<void(std::size_t, std::size_t)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   Evaluation e;
-  e.nominal = sim.nominal_record();
   const std::size_t total = sets.evaluation.size() + sets.robustness.size();
   std::vector<Pose> all = sets.evaluation;
   all.insert(all.end(), sets.robustness.begin(), sets.robustness.end());
   std::vector<GraspRecord> records =
       sim.run_batch(all, threads, progress ? std::function<void(std::size_t)>([&](std::size_t d) { progress(d, total); })
                                            : std::function<void(std::size_t)>());
+  e.nominal = sim.nominal_record();  // run within the batch (GraspSimulator::run_batch)
   e.evaluation.assign(records.begin(), records.begin() + static_cast<long>(sets.evaluation.size()));
   e.robustness.assign(records.begin() + static_cast<long>(sets.evaluation.size()), records.end());
   e.quality = evaluate_quality(sim.model().scenario, sim.model(), e.evaluation, e.robustness, e.nominal.X_TO_final, threads);

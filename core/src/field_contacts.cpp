@@ -279,8 +279,10 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   const double margin = kMarginVoxels * voxel;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
-  auto take_if_inside = [&](int i, double phi, const Vec3& p_F, const Vec3& g_F) {
+  // right after the sample's probe: its gradient comes from the cell that probe read
+  auto take_if_inside = [&](int i, double phi, const Vec3& p_F) {
     if (phi >= 0) return;
+    const Vec3 g_F = probe.cell_gradient();
     const SurfaceSample& smp = s.samples()[i];
     const Vec3 own_F = -(X_FS.linear() * smp.n_B);
     const double len = g_F.norm();
@@ -296,7 +298,6 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
     cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
   };
-  Vec3 g_F;
   // Whether every sample not listed is still outside: at once when the whole body has moved
   // less than the nearest of them allows, else region by region.
   auto unlisted_outside = [&] {
@@ -316,8 +317,8 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
       const Vec3 p_F = X_FS * s.samples()[i].p_B;
       // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
       if (list.phi[k] - kLipschitz * (p_F - list.p_F[k]).norm() > kSkipSlack_m) continue;
-      const double phi = probe.phi_gradient(p_F, g_F);
-      take_if_inside(i, phi, p_F, g_F);
+      const double phi = probe.phi_cell(p_F);
+      take_if_inside(i, phi, p_F);
     }
     return;
   }
@@ -361,7 +362,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
       unlisted(lb - voxel);
       return;
     }
-    const double phi = probe.phi_gradient(p_F, g_F);
+    const double phi = probe.phi_cell(p_F);
     if (phi >= margin) {
       unlisted(phi);
       return;
@@ -369,7 +370,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     list.near.push_back(i);
     list.phi.push_back(phi);
     list.p_F.push_back(p_F);
-    take_if_inside(i, phi, p_F, g_F);
+    take_if_inside(i, phi, p_F);
   };
   s.for_each_sample(cannot_reach, probe_sample, stack_);
   close_leaf();

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 
@@ -111,6 +112,19 @@ struct Ending {
   Outcome outcome;
   std::string reason;
 };
+
+// A held grasp's outcome against the nominal grasp's final pose (its error written into the
+// record). No expected pose: this is the nominal grasp itself (classified by nominal_record), or
+// the nominal grasp failed and no grasp can be called aligned.
+Ending classify_held(const Scenario& s, GraspRecord& rec, const std::optional<Pose>& expected, bool nominal_known) {
+  if (!expected) return Ending{Outcome::Misaligned, nominal_known ? "no expected pose: the nominal grasp fails" : ""};
+  // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
+  const AlignmentReading criterion = alignment_criterion(s.alignment);
+  const AlignmentError err = criterion.error(*expected, rec.X_TO_final);
+  rec.error_mm = err.mm;
+  rec.error_deg = err.deg;
+  return Ending{criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, ""};
+}
 
 // One grasp being simulated: the world, the clock, the record, and one function per phase. A
 // phase returns an Ending when it decides the grasp, nothing when the next phase follows, and
@@ -242,15 +256,7 @@ class GraspRun {
       else os << "the object slipped " << slip * 1e3 << " mm in the fingers (limit " << P_.drop_distance_m * 1e3 << " mm)";
       return Ending{Outcome::Failure, os.str()};
     }
-    // No expected pose: this is the nominal grasp itself (classified by nominal_record), or the
-    // nominal grasp failed and no grasp can be called aligned.
-    if (!expected) return Ending{Outcome::Misaligned, nominal_known ? "no expected pose: the nominal grasp fails" : ""};
-    // Aligned by the scenario's test: its free axes ignored (alignment_criterion.hpp)
-    const AlignmentReading criterion = alignment_criterion(s_.alignment);
-    const AlignmentError err = criterion.error(*expected, rec_.X_TO_final);
-    rec_.error_mm = err.mm;
-    rec_.error_deg = err.deg;
-    return Ending{criterion.aligned(err) ? Outcome::Success : Outcome::Misaligned, ""};
+    return classify_held(s_, rec_, expected, nominal_known);
   }
 
   GraspRecord finish(Ending e) {
@@ -483,16 +489,18 @@ Pose GraspSimulator::settled_object_pose() const {
 }
 
 const GraspRecord& GraspSimulator::nominal_record() const {
-  std::call_once(nominal_once_, [this] {
-    nominal_ = simulate(model_->scenario.X_OT_nominal, std::nullopt, {});
-    nominal_once_done_ = true;
-    if (nominal_.held()) {
-      expected_ = nominal_.X_TO_final;
-      nominal_.outcome = Outcome::Success;  // by definition: it is the reference
-      nominal_.error_mm = nominal_.error_deg = 0;
-    }
-  });
+  std::call_once(nominal_once_, [this] { keep_nominal(simulate(model_->scenario.X_OT_nominal, std::nullopt, {})); });
   return nominal_;
+}
+
+void GraspSimulator::keep_nominal(GraspRecord r) const {
+  nominal_ = std::move(r);
+  if (nominal_.held()) {
+    expected_ = nominal_.X_TO_final;
+    nominal_.outcome = Outcome::Success;  // by definition: it is the reference
+    nominal_.error_mm = nominal_.error_deg = 0;
+  }
+  nominal_once_done_ = true;
 }
 
 std::optional<Pose> GraspSimulator::expected_pose() const {
@@ -513,18 +521,52 @@ GraspRecord GraspSimulator::run(const Pose& X_OT, const FrameSink& sink) const {
 
 std::vector<GraspRecord> GraspSimulator::run_batch(const std::vector<Pose>& grasps, int threads,
                                                    const std::function<void(std::size_t)>& progress) const {
+  BatchRunner* runner = batch_runner();
+  if (!runner && !nominal_once_done_ && !grasps.empty()) return run_batch_with_nominal(grasps, threads, progress);
   expected_pose();  // once, before the workers start
   BatchJob job;
   job.size = grasps.size();
   job.threads = threads;
   job.simulate = [&](std::size_t i) { return simulate(grasps[i], expected_, {}); };
   job.progress = progress;
-  BatchRunner* runner = batch_runner();
   if (!runner) return run_on_threads(job);
   // Only a runner that shares the batch with other processes needs its fingerprint: the plain
   // threaded run does not hash meshes and read the scenario file again per batch.
   job.fingerprint = batch_fingerprint(grasps);
   return runner->run(job);
+}
+
+// The nominal grasp not run yet, on this process's threads: it is simulated as one more grasp of
+// the batch, alongside the first of the others, instead of alone on one thread before them. A
+// grasp's physics does not depend on the nominal; only its classification does, so the held
+// grasps are classified once the batch is done, by the same rule (classify_held) and with the
+// same result as when the nominal came first.
+std::vector<GraspRecord> GraspSimulator::run_batch_with_nominal(const std::vector<Pose>& grasps, int threads,
+                                                                const std::function<void(std::size_t)>& progress) const {
+  std::atomic<std::size_t> done{0};
+  std::mutex progress_mutex;
+  BatchJob job;
+  job.size = grasps.size() + 1;
+  job.threads = threads;
+  job.simulate = [&](std::size_t i) {
+    GraspRecord r = simulate(i == 0 ? model_->scenario.X_OT_nominal : grasps[i - 1], std::nullopt, {});
+    if (i > 0 && progress) {
+      const std::size_t d = ++done;
+      std::lock_guard lock(progress_mutex);
+      progress(d);
+    }
+    return r;
+  };
+  std::vector<GraspRecord> all = run_on_threads(job);
+  std::call_once(nominal_once_, [&] { keep_nominal(std::move(all[0])); });
+  std::vector<GraspRecord> out(std::make_move_iterator(all.begin() + 1), std::make_move_iterator(all.end()));
+  for (GraspRecord& r : out) {
+    if (!r.held()) continue;
+    Ending e = classify_held(model_->scenario, r, expected_, true);
+    r.outcome = e.outcome;
+    r.reason = std::move(e.reason);
+  }
+  return out;
 }
 
 std::uint64_t GraspSimulator::batch_fingerprint(const std::vector<Pose>& grasps) const {

@@ -151,31 +151,44 @@ struct SolidField::Probe::Impl {
       for (int j = 0; j < 2; ++j)
         for (int k = 0; k < 2; ++k) v[i][j][k] = getValue(c.offsetBy(i, j, k));
   }
-  // The trilinear interpolant and its own gradient, from the 8 voxels of p's cell.
-  double sample_with_gradient(const Vec3& p, Vec3& g) {
+  // The trilinear interpolant from the 8 voxels of p's cell; the cell is kept for
+  // cell_gradient(), which most probes (a sample found outside) never ask for.
+  double sample_cell(const Vec3& p) {
     const Vec3 q = p * inv_voxel;
     const openvdb::Coord c(floor_int(q.x()), floor_int(q.y()), floor_int(q.z()));
-    const double fx = q.x() - c.x(), fy = q.y() - c.y(), fz = q.z() - c.z();
-    double v[2][2][2];
+    fx = q.x() - c.x();
+    fy = q.y() - c.y();
+    fz = q.z() - c.z();
     corners(c, v);
-    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
     double yz[2][2];  // interpolated along x, indexed by y, z
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) yz[a][b] = lerp(v[0][a][b], v[1][a][b], fx);
-    const double value = lerp(lerp(yz[0][0], yz[1][0], fy), lerp(yz[0][1], yz[1][1], fy), fz);
+    return lerp(lerp(yz[0][0], yz[1][0], fy), lerp(yz[0][1], yz[1][1], fy), fz);
+  }
+  // The gradient of the interpolant within the cell of the last sample_cell.
+  Vec3 cell_gradient() const {
+    Vec3 g;
     g.x() = lerp(lerp(v[1][0][0] - v[0][0][0], v[1][1][0] - v[0][1][0], fy), lerp(v[1][0][1] - v[0][0][1], v[1][1][1] - v[0][1][1], fy), fz);
     g.y() = lerp(lerp(v[0][1][0] - v[0][0][0], v[1][1][0] - v[1][0][0], fx), lerp(v[0][1][1] - v[0][0][1], v[1][1][1] - v[1][0][1], fx), fz);
     g.z() = lerp(lerp(v[0][0][1] - v[0][0][0], v[1][0][1] - v[1][0][0], fx), lerp(v[0][1][1] - v[0][1][0], v[1][1][1] - v[1][1][0], fx), fy);
-    g *= inv_voxel;
-    return value;
+    return g * inv_voxel;
   }
+  static double lerp(double a, double b, double t) { return a + (b - a) * t; }
+  double v[2][2][2] = {};  // the last sampled cell's voxels
+  double fx = 0, fy = 0, fz = 0;  // and the point's place in it
 };
 
 SolidField::Probe::Probe(const SolidField& f) : impl_(std::make_unique<Impl>(f)) {}
 SolidField::Probe::~Probe() = default;
 SolidField::Probe::Probe(Probe&&) noexcept = default;
 double SolidField::Probe::phi(const Vec3& p) { return impl_->sample(p); }
-double SolidField::Probe::phi_gradient(const Vec3& p, Vec3& g) { return impl_->sample_with_gradient(p, g); }
+double SolidField::Probe::phi_gradient(const Vec3& p, Vec3& g) {
+  const double value = impl_->sample_cell(p);
+  g = impl_->cell_gradient();
+  return value;
+}
+double SolidField::Probe::phi_cell(const Vec3& p) { return impl_->sample_cell(p); }
+Vec3 SolidField::Probe::cell_gradient() const { return impl_->cell_gradient(); }
 Vec3 SolidField::Probe::gradient(const Vec3& p) {
   const double h = impl_->voxel;
   Vec3 g;

@@ -124,6 +124,37 @@ TEST_P(EngineGrasp, BatchIsIdenticalWithOneAndTwoThreads) {
   EXPECT_GT(2 * held, spec.grasps);  // ±3 mm, ±8° on a 30 mm cube: most grasps hold
 }
 
+// A batch run before the nominal grasp simulates the nominal within it and classifies its held
+// grasps afterwards (GraspSimulator::run_batch): its records, and the nominal's, are those of the
+// batch run after the nominal — also when the nominal fails and no grasp can be aligned.
+TEST_P(EngineGrasp, BatchBeforeTheNominalGivesTheRecordsOfTheBatchAfterIt) {
+  Scenario s = load_scenario(test::scenario("cube"));
+  PerturbationSpec spec = s.quality.evaluation;
+  spec.grasps = engine_has("compliant-contact") ? 1 : 12;  // Simbody: seconds per grasp
+  std::vector<Pose> grasps;
+  for (const auto& g : perturbed_grasps(s.X_OT_nominal, spec, 5)) grasps.push_back(g.X_OT);
+  for (const bool nominal_misses : {false, true}) {
+    SCOPED_TRACE(nominal_misses ? "the nominal grasp misses" : "the nominal grasp holds");
+    if (nominal_misses) s.X_OT_nominal = s.X_OT_nominal * offset_pose(Vec3(0, 0.06, 0), Vec3::Zero());
+    const auto model = std::make_shared<const GraspModel>(compile_model(s, base_fingers(s)));
+    const GraspSimulator after(*engine_, model, s.engine.settings), before(*engine_, model, s.engine.settings);
+    const GraspRecord nominal_first = after.nominal_record();
+    const auto expected = after.run_batch(grasps, 2);
+    const auto records = before.run_batch(grasps, 2);
+    EXPECT_TRUE(same(before.nominal_record(), nominal_first));
+    EXPECT_EQ(before.expected_pose().has_value(), !nominal_misses);
+    ASSERT_EQ(records.size(), expected.size());
+    int held = 0;
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      EXPECT_TRUE(same(records[i], expected[i]) && records[i].error_deg == expected[i].error_deg)
+          << "grasp " << i << ": " << to_string(records[i].outcome) << " '" << records[i].reason << "' against "
+          << to_string(expected[i].outcome) << " '" << expected[i].reason << "'";
+      held += records[i].held();
+    }
+    EXPECT_GT(held, 0);  // classified afterwards: there must be held grasps to classify
+  }
+}
+
 // Worlds reset grasp after grasp (WorldReuse::Pooled, the default) give exactly the records of a
 // world made for each grasp (sdk/engine.hpp, World::reset): whole records, timings aside, of a
 // batch on 2 threads, and of the same batch in reverse order on 1 thread, so that each world has

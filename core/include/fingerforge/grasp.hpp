@@ -3,6 +3,7 @@
 // classify) and the record each grasp yields.
 #pragma once
 #include <array>
+#include <atomic>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -130,6 +131,9 @@ class GraspSimulator {
 
  private:
   std::uint64_t batch_fingerprint(const std::vector<Pose>& grasps) const;
+  std::vector<GraspRecord> run_batch_with_nominal(const std::vector<Pose>& grasps, int threads,
+                                                  const std::function<void(std::size_t done)>& progress) const;
+  void keep_nominal(GraspRecord r) const;  ///< the nominal grasp's record as the reference
   GraspRecord simulate(const Pose& X_OT, const std::optional<Pose>& expected, const FrameSink& sink) const;
   ModelDesc world_desc(const Pose& X_WO, const std::optional<Pose>& X_WT) const;
   /// Every body's pose, by id, with the gripper at X_WT (none: the settling world's bodies).
@@ -148,7 +152,7 @@ class GraspSimulator {
   mutable Pose X_WO_settled_ = Pose::Identity();
   mutable GraspRecord nominal_;
   mutable std::optional<Pose> expected_;
-  mutable bool nominal_once_done_ = false;  ///< set inside the call_once, read after it
+  mutable std::atomic<bool> nominal_once_done_{false};  ///< set inside the call_once
 };
 
 /// A grasp offset in the TCP frame: translation (m) and rotation vector (rad), composed on

@@ -83,6 +83,10 @@ class SolidField {
     /// φ and the gradient of the trilinear interpolant within p's cell, in one cell read
     /// (cheap; piecewise constant from cell to cell, so the smooth gradient() is for normals).
     double phi_gradient(const Vec3& p_B, Vec3& g_B);
+    /// phi_gradient's φ alone; cell_gradient() then gives its gradient from the same cell read
+    /// (until the next probe), for the few samples that turn out to be inside.
+    double phi_cell(const Vec3& p_B);
+    Vec3 cell_gradient() const;
     /// Gradient of the interpolated field by central differences one voxel apart (|∇φ| ≈ 1 in
     /// the band; ≈ 0 beyond it, where the caller must fall back on another normal).
     Vec3 gradient(const Vec3& p_B);
