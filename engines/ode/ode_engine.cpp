@@ -43,6 +43,9 @@ struct Settings {
   double patch_angle_rad;     // friction per patch of points whose normals lie within this (0: per point)
   bool guess_friction;        // a step's first solve starts from last step's friction (checked: guess_failed)
   bool guess_pressed;         // and a point pressed last step, its friction guessed, is pressed again (the same check)
+  int sleep_steps;            // a body still for this many steps sleeps (0: never; docs/engines.md, ODE)
+  double sleep_speed_m_s;     // "still": slower than this
+  double sleep_spin_rad_s;    // and turning slower than this
 };
 
 const std::vector<SettingSpec<Settings>>& settings_table() {
@@ -55,7 +58,10 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
                                          {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},
                                          {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction},
-                                         {"guess_pressed", "1", 0, 1, 1, &Settings::guess_pressed}};
+                                         {"guess_pressed", "1", 0, 1, 1, &Settings::guess_pressed},
+                                         {"sleep_steps", "20", 0, 100000, 1, &Settings::sleep_steps},
+                                         {"sleep_speed_mm_s", "0.02", 0, 1000, 1e-3, &Settings::sleep_speed_m_s},
+                                         {"sleep_spin_deg_s", "0.1", 0, 1000, 3.14159265358979323846 / 180, &Settings::sleep_spin_rad_s}};
     add_shared_settings(t);
     return t;
   }();
@@ -145,6 +151,13 @@ class OdeWorld final : public World {
     for (dJointID& j : slider_)
       if (j) dJointDestroy(j), j = nullptr;
     X_W0_ = X_WB;
+    // awake, still for no step yet (sleep)
+    world_asleep_ = false;
+    for (std::size_t i = 0; i < asleep_.size(); ++i)
+      if (asleep_[i]) dBodyEnable(bodies_[i]);
+    still_.assign(bodies_.size(), 0);
+    asleep_.assign(bodies_.size(), 0);
+    asleep_points_.clear();
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       if (!bodies_[i]) continue;
       set_body_pose(static_cast<int>(i), X_WB[i]);
@@ -161,16 +174,20 @@ class OdeWorld final : public World {
 
   void set_base_velocity(const Vec3& v, const Vec3& w) override {
     dBodyID b = bodies_[desc_.base];
+    const dReal *v0 = dBodyGetLinearVel(b), *w0 = dBodyGetAngularVel(b);
+    if (Vec3(v0[0], v0[1], v0[2]) != v || Vec3(w0[0], w0[1], w0[2]) != w) world_asleep_ = false;
     // the base's frame origin and its COM coincide (com_ is zero for kinematic bodies)
     dBodySetLinearVel(b, v.x(), v.y(), v.z());
     dBodySetAngularVel(b, w.x(), w.y(), w.z());
   }
   void set_finger_motor(double speed, double force) override {
+    if (speed != motor_speed_ || force != motor_force_) world_asleep_ = false;
     motor_speed_ = speed;
     motor_force_ = force;
   }
   void set_finger_position(double q) override {
     // Only valid before stepping: re-place the fingers q along their closing axes.
+    world_asleep_ = false;
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
       set_body_pose(id, finger_pose_closed_by(X_W0_[id], axis_W_, side == 0, q));
@@ -179,6 +196,8 @@ class OdeWorld final : public World {
   void set_body_pose(int id, const Pose& X_WB) override {
     dBodyID b = bodies_[id];
     if (!b) return;
+    world_asleep_ = false;
+    wake(id);
     const Vec3 p = X_WB * com_[id];
     dBodySetPosition(b, p.x(), p.y(), p.z());
     dMatrix3 R;
@@ -206,11 +225,14 @@ class OdeWorld final : public World {
   // `friction_patch_deg` set, friction is carried per patch where a pair's points form one, per
   // point elsewhere (plan_friction).
   void step() override {
+    if (world_asleep_) return;  // nothing moves: the last step's contacts and forces stand (sleep)
     if (desc_.base >= 0) drive_fingers();
     collide();
+    wake_touched();
     if (points_.empty()) {
       dWorldStep(world_, desc_.time_step_s);
       remember_bounds();
+      fall_asleep();
       return;
     }
     save_state();
@@ -233,6 +255,7 @@ class OdeWorld final : public World {
       if (desc_.base >= 0) drive_fingers();
     }
     remember_bounds();
+    fall_asleep();
   }
   BodyState body_state(int id) const override {
     BodyState s;
@@ -333,7 +356,8 @@ class OdeWorld final : public World {
   // (ODE's own pyramid μ·N while that is negative: a point new this step).
   void add_joint(const ContactPoint& p, std::size_t i) {
     dBodyID b1 = p.body_a < 0 ? nullptr : bodies_[p.body_a], b2 = p.body_b < 0 ? nullptr : bodies_[p.body_b];
-    const bool dyn1 = b1 && !dBodyIsKinematic(b1), dyn2 = b2 && !dBodyIsKinematic(b2);
+    // a body asleep takes no joint: its only contacts are with bodies that do not move (wake_touched)
+    const bool dyn1 = b1 && !dBodyIsKinematic(b1) && !asleep(p.body_a), dyn2 = b2 && !dBodyIsKinematic(b2) && !asleep(p.body_b);
     if (!dyn1 && !dyn2) return;
     jointed_[i] = true;
     if (pressed_[i]) {
@@ -429,6 +453,8 @@ class OdeWorld final : public World {
                       : pressed_[i] ? pressed_force_on_first(i)
                                     : Vec3(feedback_[i].f1[0], feedback_[i].f1[1], feedback_[i].f1[2]);
       contacts_[i].f_a_W = (reversed_[i] ? -1.0 : 1.0) * f1;
+      if (!jointed_[i])
+        if (const AsleepPoint* q = asleep_point(points_[i])) contacts_[i].f_a_W = q->f_a_W;  // as when it fell asleep
       raw_fn_[i] = contacts_[i].f_a_W.dot(points_[i].n_W);
       if (jointed_[i]) contacts_[i].f_a_W += fixed_friction(i);  // across the normal: raw_fn_ is the same
     }
@@ -839,16 +865,119 @@ class OdeWorld final : public World {
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),
   // at the poses the manifold was found for: where last step's points are matched.
   Vec3 point_in_a(const ContactPoint& p) const { return p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W); }
+  // A point of the step just solved, for the next one (last_).
+  struct Remembered {
+    int a, b;
+    Vec3 p_A;
+    double fn_N;
+    Vec3 f_t_W;      // its friction on a
+    double bound_N;  // its friction's bound (< 0: ODE's pyramid, or a patch's)
+  };
   void remember_bounds() {
     last_.clear();
     for (std::size_t i = 0; i < points_.size(); ++i) {
-      const ContactPoint& p = points_[i];
-      if (!jointed_[i]) continue;
-      const Vec3 p_A = point_in_a(p), f = contacts_[i].f_a_W;
-      // the friction and the bound it was solved with: the next step's guess (guess_friction)
-      const double bound = role_[i] == kOwn ? solved_bound_N_[i] : -1.0;
-      last_.push_back({p.body_a, p.body_b, p_A, std::max(0.0, raw_fn_[i]), f - f.dot(p.n_W) * p.n_W, bound});
+      if (jointed_[i]) last_.push_back(remembered(i));
+      else if (const AsleepPoint* q = asleep_point(points_[i])) last_.push_back(q->r);  // for the step it wakes in
     }
+  }
+  // Point i of the step just solved, as the next step's warm start.
+  Remembered remembered(std::size_t i) const {
+    const ContactPoint& p = points_[i];
+    const Vec3 p_A = point_in_a(p), f = contacts_[i].f_a_W;
+    // the friction and the bound it was solved with: the next step's guess (guess_friction)
+    const double bound = role_[i] == kOwn ? solved_bound_N_[i] : -1.0;
+    return {p.body_a, p.body_b, p_A, std::max(0.0, raw_fn_[i]), f - f.dot(p.n_W) * p.n_W, bound};
+  }
+
+  // Sleep (`sleep_steps`, `sleep_speed_mm_s`, `sleep_spin_deg_s`): a body that has stayed still
+  // does not need its contacts solved again; what ODE would do with it is keep it where it is.
+  // - A body without joints (the part) that has been still for sleep_steps steps, and whose
+  //   contacts are all with bodies that do not move (the fixture, the ground, a body asleep),
+  //   falls asleep: ODE disables it, its velocity is set to zero, its contacts keep the forces of
+  //   the step it fell asleep in (reported, and the warm start of the step it wakes in). It wakes
+  //   when a contact pairs it with a body that is awake — a finger, the gripper, another part.
+  //   So the part resting in its fixture during the approach costs nothing until a finger comes.
+  // - The whole world, when the base is still and every dynamic body has been still for
+  //   sleep_steps steps (a part held in the closed fingers after the lift): a step is then
+  //   nothing at all, the last contacts and forces stand, until a command changes (the base's
+  //   velocity, the finger motor, a pose set). A part that slips or turns in the fingers is not
+  //   still and never sleeps; one creeping below the thresholds (0.02 mm/s, 0.1°/s by default)
+  //   is held where it is — at most 0.01 mm and 0.05° over the protocol's 0.5 s hold.
+  bool asleep(int id) const { return id >= 0 && static_cast<std::size_t>(id) < asleep_.size() && asleep_[static_cast<std::size_t>(id)]; }
+  void wake(int id) {
+    if (!asleep(id)) return;
+    asleep_[static_cast<std::size_t>(id)] = 0;
+    still_[static_cast<std::size_t>(id)] = 0;
+    dBodyEnable(bodies_[id]);
+    std::erase_if(asleep_points_, [id](const AsleepPoint& q) { return q.a == id || q.b == id; });
+  }
+  // Before this step's joints are made: a body asleep that a body awake (or the kinematic
+  // gripper) now touches wakes, and so on through bodies asleep that touch it.
+  void wake_touched() {
+    for (bool woke = true; woke;) {
+      woke = false;
+      for (const ContactPoint& p : points_) {
+        const bool sa = asleep(p.body_a), sb = asleep(p.body_b);
+        if (sa == sb) continue;
+        const int other = sa ? p.body_b : p.body_a;
+        if (other < 0 || !bodies_[other]) continue;  // the ground, a static body
+        wake(sa ? p.body_a : p.body_b);
+        woke = true;
+      }
+    }
+  }
+  bool dynamic(std::size_t i) const { return bodies_[i] && !dBodyIsKinematic(bodies_[i]); }
+  // After a step: count each body's still steps, then put to sleep what may sleep.
+  void fall_asleep() {
+    if (set_.sleep_steps <= 0) return;
+    const auto N = static_cast<unsigned>(set_.sleep_steps);
+    bool all_still = true;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (!dynamic(i) || asleep_[i]) continue;
+      const dReal *v = dBodyGetLinearVel(bodies_[i]), *w = dBodyGetAngularVel(bodies_[i]);
+      const bool still = Vec3(v[0], v[1], v[2]).norm() < set_.sleep_speed_m_s && Vec3(w[0], w[1], w[2]).norm() < set_.sleep_spin_rad_s;
+      still_[i] = still ? still_[i] + 1 : 0;
+      if (still_[i] < N) all_still = false;
+    }
+    if (desc_.base >= 0) {
+      const dReal *v = dBodyGetLinearVel(bodies_[desc_.base]), *w = dBodyGetAngularVel(bodies_[desc_.base]);
+      for (int a = 0; a < 3; ++a)
+        if (v[a] != 0 || w[a] != 0) all_still = false;
+    }
+    if (all_still) {
+      world_asleep_ = true;
+      return;
+    }
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const int id = static_cast<int>(i);
+      if (!dynamic(i) || asleep_[i] || still_[i] < N || dBodyGetNumJoints(bodies_[i]) > 0) continue;  // contact joints are gone by now
+      bool alone = true;
+      for (const ContactPoint& p : points_) {
+        if (p.body_a != id && p.body_b != id) continue;
+        const int other = p.body_a == id ? p.body_b : p.body_a;
+        if (other >= 0 && bodies_[other] && !asleep(other)) alone = false;
+      }
+      if (!alone) continue;
+      for (std::size_t k = 0; k < points_.size(); ++k)
+        if (points_[k].body_a == id || points_[k].body_b == id)
+          asleep_points_.push_back({points_[k].body_a, points_[k].body_b, points_[k].feature, contacts_[k].f_a_W, remembered(k)});
+      asleep_[i] = 1;
+      dBodyDisable(bodies_[i]);
+      dBodySetLinearVel(bodies_[i], 0, 0, 0);
+      dBodySetAngularVel(bodies_[i], 0, 0, 0);
+    }
+  }
+  // A contact point of a body asleep, as it was when it fell asleep (its sample: `feature`).
+  struct AsleepPoint {
+    int a, b;
+    long long feature;
+    Vec3 f_a_W;
+    Remembered r;
+  };
+  const AsleepPoint* asleep_point(const ContactPoint& p) const {
+    for (const AsleepPoint& q : asleep_points_)
+      if (q.a == p.body_a && q.b == p.body_b && q.feature == p.feature) return &q;
+    return nullptr;
   }
 
   std::shared_ptr<const OdeModel> model_;
@@ -883,14 +1012,11 @@ class OdeWorld final : public World {
   std::vector<Vec3> dir1_;                // per point: its friction box's first axis
   std::vector<double> raw_fn_;            // per point: its solved normal force (before the patch's share)
   std::vector<dJointFeedback> patch_fb_;  // per patch: its friction joint's, its torsion motor's
-  struct Remembered {
-    int a, b;
-    Vec3 p_A;
-    double fn_N;
-    Vec3 f_t_W;      // its friction on a
-    double bound_N;  // its friction's bound (< 0: ODE's pyramid, or a patch's)
-  };
   std::vector<Remembered> last_;  // last step's points and normal forces
+  bool world_asleep_ = false;             // sleep: every body still, steps are skipped
+  std::vector<unsigned> still_;           // per body: steps it has been still for
+  std::vector<char> asleep_;              // per body: asleep (disabled in ODE)
+  std::vector<AsleepPoint> asleep_points_;
   // scratch of collide(), kept so that a step allocates nothing
   std::vector<Pose> X_WB_;
   std::vector<ContactPoint> points_;

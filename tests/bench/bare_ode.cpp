@@ -45,8 +45,15 @@ struct Pinch {
   dBodyID object = nullptr, base = nullptr, finger[2] = {nullptr, nullptr};
   dJointID slider[2] = {nullptr, nullptr};
 
-  Pinch() {
+  explicit Pinch(bool auto_disable) {
     dWorldSetGravity(world, 0, 0, -9.81);
+    if (auto_disable) {
+      dWorldSetAutoDisableFlag(world, 1);
+      dWorldSetAutoDisableLinearThreshold(world, 2e-5);
+      dWorldSetAutoDisableAngularThreshold(world, 0.1 * std::numbers::pi / 180);
+      dWorldSetAutoDisableSteps(world, 20);
+      dWorldSetAutoDisableTime(world, 0);
+    }
     dWorldSetERP(world, 0.2);
     dWorldSetCFM(world, 1e-10);
     dWorldSetContactSurfaceLayer(world, 0.00005);
@@ -105,7 +112,7 @@ struct Pinch {
 
 }  // namespace
 
-BareGrasp bare_ode_box_pinch() {
+BareGrasp bare_ode_box_pinch(bool ode_auto_disable) {
   static std::once_flag once;
   std::call_once(once, [] { dInitODE2(0); });
   dAllocateODEDataForThread(dAllocateMaskAll);
@@ -122,7 +129,7 @@ BareGrasp bare_ode_box_pinch() {
     steps_phase = g.steps;
   };
   {
-    Pinch w;
+    Pinch w(ode_auto_disable);
     end_phase(0);
     // the base moved by dz (signed) on the ramped profile, the finger motors at `motor`
     auto move = [&](double dz, double motor) {

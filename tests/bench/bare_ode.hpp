@@ -14,6 +14,9 @@ struct BareGrasp {
 };
 
 /// One grasp, world built and destroyed inside the timing (as the framework's grasps are).
-BareGrasp bare_ode_box_pinch();
+/// ode_auto_disable: with ODE's own sleep of still bodies on, at the thresholds of the
+/// framework's ODE plugin (sleep_steps 20, 0.02 mm/s, 0.1°/s): what bare ODE costs when it too
+/// skips what does not move.
+BareGrasp bare_ode_box_pinch(bool ode_auto_disable = false);
 
 }  // namespace ff::bench

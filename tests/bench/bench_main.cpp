@@ -453,6 +453,12 @@ int bench_bare(int n) {
   const std::map<std::string, std::string> unpressed{{"guess_pressed", "0"}};
   const GraspSimulator no_pressed = make_sim(*engine, s, object, true, unpressed);
   no_pressed.nominal_record();
+  // without ODE's sleep (sleep_steps 0; on by default: docs/engines.md): every body solved at
+  // every step, also the part resting in its fixture during the approach and a hand holding
+  // still after the lift
+  const std::map<std::string, std::string> awake{{"sleep_steps", "0"}};
+  const GraspSimulator no_sleep = make_sim(*engine, s, object, true, awake);
+  no_sleep.nominal_record();
   // The bare row's own problem in the framework: the cube scenario made the box pinch of
   // bare_ode.cpp — a 30 mm cube of 50 g on a plate, two 10 × 10 × 50 mm block fingers, their
   // tips at the cube's mid-height, each touching after 7.5 mm of travel (open gap 45 mm) — and
@@ -476,7 +482,8 @@ int bench_bare(int n) {
                            {"  4 points per pair", make_sim(*engine, pinch4, cube, false)},
                            {"  friction per patch", make_sim(*engine, pinch, cube, false, patches)},
                            {"  without the friction guess", make_sim(*engine, pinch, cube, false, unguessed)},
-                           {"  without the pressed guess", make_sim(*engine, pinch, cube, false, unpressed)}};
+                           {"  without the pressed guess", make_sim(*engine, pinch, cube, false, unpressed)},
+                           {"  without sleep", make_sim(*engine, pinch, cube, false, awake)}};
   for (const PinchRow& row : pinch_rows) row.sim.nominal_record();
   const auto grasps = perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, s.seed);
   // the rows run beside the default one, each against its outcomes
@@ -491,14 +498,16 @@ int bench_bare(int n) {
                         {"  4 points per pair, one solve", &small_lcp},
                         {"  friction per patch", &per_patch},
                         {"  without the friction guess", &no_guess},
-                        {"  without the pressed guess", &no_pressed}};
-  std::vector<double> bare, framework;
+                        {"  without the pressed guess", &no_pressed},
+                        {"  without sleep", &no_sleep}};
+  std::vector<double> bare, bare_sleep, framework;
   long bare_steps = 0, framework_steps = 0;
   double lifted = 0;
   PhaseTotals bare_phases, pinch_phases, framework_phases;
   for (int i = 0; i < n; ++i) {
     const bench::BareGrasp b = bench::bare_ode_box_pinch();
     bare.push_back(b.wall_ms);
+    bare_sleep.push_back(bench::bare_ode_box_pinch(true).wall_ms);
     bare_steps = b.steps;
     lifted = b.object_lifted_m;
     bare_phases.add(phase_costs(b));
@@ -521,6 +530,7 @@ int bench_bare(int n) {
   std::printf("%-34s %8s %10s %10s %8s\n", "row", "grasps", "median_ms", "p90_ms", "steps");
   std::printf("%-34s %8d %10.1f %10.1f %8ld   (cube lifted %.1f mm)\n", "bare ODE, box pinch", n, median(bare), p90(bare),
               bare_steps, lifted * 1e3);
+  std::printf("%-34s %8d %10.1f %10.1f %8ld\n", "  with ODE's auto-disable", n, median(bare_sleep), p90(bare_sleep), bare_steps);
   for (const PinchRow& row : pinch_rows)
     std::printf("%-34s %8d %10.1f %10.1f %8ld   (%s, cube lifted %.1f mm)\n", row.label, n, median(row.wall), p90(row.wall),
                 row.last.steps, to_string(row.last.outcome),
@@ -531,13 +541,17 @@ int bench_bare(int n) {
     std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n", v.label, n, median(v.wall),
                 p90(v.wall), v.steps / n, v.same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f; "
-              "friction per patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f)\n",
+              "friction per patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f; without sleep: %.2f)\n",
               median(framework) / median(bare), median(variants[0].wall) / median(bare), median(variants[1].wall) / median(bare),
-              median(variants[2].wall) / median(bare), median(variants[3].wall) / median(bare), median(variants[4].wall) / median(bare));
+              median(variants[2].wall) / median(bare), median(variants[3].wall) / median(bare), median(variants[4].wall) / median(bare),
+              median(variants[5].wall) / median(bare));
+  std::printf("against bare ODE with its auto-disable: %.2f   (without sleep against it: %.2f)\n", median(framework) / median(bare_sleep),
+              median(variants[5].wall) / median(bare_sleep));
   std::printf("the bare row's problem (fingerforge box pinch / bare box pinch): %.2f   (4 points per pair: %.2f; friction per "
-              "patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f)\n",
+              "patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f; without sleep: %.2f)\n",
               median(pinch_rows[0].wall) / median(bare), median(pinch_rows[1].wall) / median(bare),
-              median(pinch_rows[2].wall) / median(bare), median(pinch_rows[3].wall) / median(bare), median(pinch_rows[4].wall) / median(bare));
+              median(pinch_rows[2].wall) / median(bare), median(pinch_rows[3].wall) / median(bare), median(pinch_rows[4].wall) / median(bare),
+              median(pinch_rows[5].wall) / median(bare));
   // where the ratio comes from: each phase's cost per step (the bare row's place is building
   // its world; the framework's is a kept world's reset and the initial-collision check)
   std::printf("\n%-34s %8s %14s %14s %14s %14s\n", "by phase: us per step (steps)", "place_ms", "approach", "close",

@@ -224,6 +224,84 @@ TEST_P(EnginePhysics, ACubeLetGoWhileSlidingStopsAfterVSquaredOverTwoMuGAndStays
   EXPECT_LT(fastest, 2e-3) << "moved after it had stopped";
 }
 
+// ODE's sleep (`sleep_steps`, on by default; docs/engines.md): a part still on its fixture
+// while the gripper moves towards it stops being solved — it stays exactly where it is, its
+// contacts still carrying its weight — and wakes in the step the finger reaches it, which then
+// pushes it along at the finger's speed, as a part never put to sleep is pushed.
+TEST(OdeSleep, APartAtRestSleepsUntilAFingerPushesIt) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const double v_push = 0.05, m = 0.05;
+  // the fingers 0.5 mm above the slab, the left finger's face 9 mm from the cube's (it
+  // arrives after 180 ms), the right one out of the way
+  std::vector<Pose> X = pinch_poses(make_pose(Vec3(-0.008, 0, 0.0005), Vec3::Zero()), make_pose(Vec3(0, 0, 0.015), Vec3::Zero()));
+  X[4] = X[2] * make_pose(Vec3(0.05, 0, -0.05), Vec3::Zero());
+  struct Seen {
+    Pose X_rest, X_still, X_pushed;
+    double weight_N = 0, v_pushed = 0;
+  };
+  auto run = [&](const std::string& sleep_steps) {
+    ModelDesc d = cube_pinch(X);
+    d.settings = {{"sleep_steps", sleep_steps}};
+    const std::unique_ptr<World> w = engine->compile(d)->make_world();
+    w->reset(X);
+    w->set_finger_motor(0, 50);
+    w->set_base_velocity(Vec3(v_push, 0, 0), Vec3::Zero());
+    Seen r;
+    for (int i = 0; i < 100; ++i) w->step();
+    r.X_rest = w->body_state(1).X_WB;
+    for (const Contact& c : w->contacts())
+      if (c.body_a == 1 || c.body_b == 1) r.weight_N += (c.body_a == 1 ? 1.0 : -1.0) * c.f_a_W.z();
+    for (int i = 0; i < 70; ++i) w->step();
+    r.X_still = w->body_state(1).X_WB;
+    for (int i = 0; i < 130; ++i) w->step();  // touched after ~180 ms, then pushed for ~120 ms
+    r.v_pushed = w->body_state(1).v_WB.x();
+    r.X_pushed = w->body_state(1).X_WB;
+    return r;
+  };
+  const Seen slept = run("20"), awake = run("0");
+  EXPECT_EQ(slept.X_still.matrix(), slept.X_rest.matrix()) << "asleep: not solved, not moved";
+  EXPECT_NE(awake.X_still.matrix(), awake.X_rest.matrix()) << "never asleep: solved every step (so the above is not vacuous)";
+  EXPECT_NEAR(slept.weight_N, m * g, 0.01 * m * g) << "its contacts still carry its weight";
+  EXPECT_NEAR(slept.v_pushed, v_push, 0.1 * v_push) << "woken by the finger and pushed along";
+  EXPECT_NEAR(slept.v_pushed, awake.v_pushed, 0.02 * v_push) << "pushed as a part that never slept";
+  EXPECT_NEAR(slept.X_pushed.translation().z(), slept.X_rest.translation().z(), 1e-5) << "and still on its fixture, which carries it again";
+}
+
+// The whole world asleep: a cube pinched and lifted, the base stopped, everything still — a step
+// is then nothing, the cube stays where it is with its weight on the fingers' friction; the
+// next move of the base wakes it, and the cube goes along.
+TEST(OdeSleep, APartHeldStillSleepsWithTheHandUntilTheHandMoves) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const double m = 0.05;
+  const std::vector<Pose> X = pinch_poses(make_pose(Vec3(0, 0, 0.0005), Vec3::Zero()), make_pose(Vec3(0, 0, 0.015), Vec3::Zero()));
+  ModelDesc d = cube_pinch(X);
+  d.material = {0.4, 0.4, 0.4, 0};
+  const std::unique_ptr<World> w = engine->compile(d)->make_world();
+  w->reset(X);
+  w->set_finger_motor(0.02, 10);  // 2 μ F = 8 N against 0.49 N
+  for (int i = 0; i < 300; ++i) w->step();
+  auto lift = [&](double v_m_s, int steps) {
+    w->set_base_velocity(Vec3(0, 0, v_m_s), Vec3::Zero());
+    for (int i = 0; i < steps; ++i) w->step();
+    w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
+  };
+  const double z0 = w->body_state(1).X_WB.translation().z();
+  lift(0.05, 100);  // 5 mm up
+  for (int i = 0; i < 200; ++i) w->step();
+  const Pose X_held = w->body_state(1).X_WB;
+  for (int i = 0; i < 300; ++i) w->step();
+  EXPECT_EQ(w->body_state(1).X_WB.matrix(), X_held.matrix()) << "asleep with the hand: not moved";
+  double up_N = 0;
+  for (const Contact& c : w->contacts()) {
+    EXPECT_NE(std::min(c.body_a, c.body_b), 0) << "lifted off the slab";
+    if (c.body_a == 1 || c.body_b == 1) up_N += (c.body_a == 1 ? 1.0 : -1.0) * c.f_a_W.z();
+  }
+  EXPECT_NEAR(up_N, m * g, 0.01 * m * g) << "the fingers' friction carries its weight";
+  EXPECT_NEAR(X_held.translation().z() - z0, 0.005, 0.0005) << "lifted with the hand";
+  lift(0.05, 100);  // the next move wakes it: 5 mm more
+  EXPECT_NEAR(w->body_state(1).X_WB.translation().z() - X_held.translation().z(), 0.005, 0.0005) << "woken by the hand's move";
+}
+
 TEST_P(EnginePhysics, FreeFallIsHalfGTSquared) {
   ModelDesc d;
   d.time_step_s = 0.001;
