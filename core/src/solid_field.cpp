@@ -182,11 +182,6 @@ SolidField::Probe::Probe(const SolidField& f) : impl_(std::make_unique<Impl>(f))
 SolidField::Probe::~Probe() = default;
 SolidField::Probe::Probe(Probe&&) noexcept = default;
 double SolidField::Probe::phi(const Vec3& p) { return impl_->sample(p); }
-double SolidField::Probe::phi_gradient(const Vec3& p, Vec3& g) {
-  const double value = impl_->sample_cell(p);
-  g = impl_->cell_gradient();
-  return value;
-}
 double SolidField::Probe::phi_cell(const Vec3& p) { return impl_->sample_cell(p); }
 Vec3 SolidField::Probe::cell_gradient() const { return impl_->cell_gradient(); }
 Vec3 SolidField::Probe::gradient(const Vec3& p) {

@@ -186,8 +186,7 @@ class OdeWorld final : public World {
     motor_force_ = force;
   }
   void set_finger_position(double q) override {
-    // Only valid before stepping: re-place the fingers q along their closing axes.
-    world_asleep_ = false;
+    // Only valid before stepping: re-place the fingers q along their closing axes (set_body_pose wakes them).
     for (int side = 0; side < 2; ++side) {
       const int id = side == 0 ? desc_.finger_left : desc_.finger_right;
       set_body_pose(id, finger_pose_closed_by(X_W0_[id], axis_W_, side == 0, q));
@@ -911,22 +910,24 @@ class OdeWorld final : public World {
     dBodyEnable(bodies_[id]);
     std::erase_if(asleep_points_, [id](const AsleepPoint& q) { return q.a == id || q.b == id; });
   }
-  // Before this step's joints are made: a body asleep that a body awake (or the kinematic
-  // gripper) now touches wakes, and so on through bodies asleep that touch it.
+  bool dynamic(std::size_t i) const { return bodies_[i] && !dBodyIsKinematic(bodies_[i]); }
+  // Body id can move: a dynamic one awake, or the kinematic gripper (not the ground, a static body
+  // or a body asleep).
+  bool moves(int id) const { return id >= 0 && bodies_[id] && !asleep(id); }
+  // Before this step's joints are made: a body asleep that a body that moves now touches wakes,
+  // and so on through bodies asleep that touch it.
   void wake_touched() {
     for (bool woke = true; woke;) {
       woke = false;
       for (const ContactPoint& p : points_) {
-        const bool sa = asleep(p.body_a), sb = asleep(p.body_b);
-        if (sa == sb) continue;
-        const int other = sa ? p.body_b : p.body_a;
-        if (other < 0 || !bodies_[other]) continue;  // the ground, a static body
-        wake(sa ? p.body_a : p.body_b);
+        const int sleeper = asleep(p.body_a) ? p.body_a : asleep(p.body_b) ? p.body_b : -1;
+        if (sleeper < 0 || !moves(sleeper == p.body_a ? p.body_b : p.body_a)) continue;
+        wake(sleeper);
         woke = true;
       }
     }
   }
-  bool dynamic(std::size_t i) const { return bodies_[i] && !dBodyIsKinematic(bodies_[i]); }
+
   // After a step: count each body's still steps, then put to sleep what may sleep.
   void fall_asleep() {
     if (set_.sleep_steps <= 0) return;
@@ -952,11 +953,8 @@ class OdeWorld final : public World {
       const int id = static_cast<int>(i);
       if (!dynamic(i) || asleep_[i] || still_[i] < N || dBodyGetNumJoints(bodies_[i]) > 0) continue;  // contact joints are gone by now
       bool alone = true;
-      for (const ContactPoint& p : points_) {
-        if (p.body_a != id && p.body_b != id) continue;
-        const int other = p.body_a == id ? p.body_b : p.body_a;
-        if (other >= 0 && bodies_[other] && !asleep(other)) alone = false;
-      }
+      for (const ContactPoint& p : points_)
+        if ((p.body_a == id && moves(p.body_b)) || (p.body_b == id && moves(p.body_a))) alone = false;
       if (!alone) continue;
       for (std::size_t k = 0; k < points_.size(); ++k)
         if (points_[k].body_a == id || points_[k].body_b == id)

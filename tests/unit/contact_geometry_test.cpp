@@ -193,17 +193,14 @@ TEST(SolidField, OneCellReadGivesWhatTheSamplerReads) {
       }
       ++straddling;
     }
-    Vec3 g;
-    const double one_read = probe.phi_gradient(p, g);
+    const double one_read = probe.phi_cell(p);
+    const Vec3 cell_g = probe.cell_gradient();
     // OpenVDB's sampler interpolates in float (the grid's value type): 1e-9 m is its rounding
     // on values below the band's width; a voxel read from the wrong place is off by microns
     ASSERT_NEAR(one_read, probe.phi(p), 1e-9) << p.transpose();
-    // φ alone, then its gradient from the same cell (the contact walks' way): the same φ, and the
-    // interpolant's own derivative, by central differences within the cell (1 µm either side;
-    // the sampler's float rounding makes them good to ~1e-3)
-    ASSERT_EQ(probe.phi_cell(p), one_read) << p.transpose();
-    const Vec3 cell_g = probe.cell_gradient();
-    ASSERT_EQ(cell_g, g) << p.transpose();
+    // its gradient from the same cell (the contact walks' way): the interpolant's own derivative,
+    // by central differences within the cell (1 µm either side; the sampler's float rounding
+    // makes them good to ~1e-3)
     for (int a = 0; a < 3; ++a) {
       const double e = 1e-6, x = p[a] / h - std::floor(p[a] / h);
       if (x * h < 2 * e || (1 - x) * h < 2 * e) continue;  // too near the cell's face

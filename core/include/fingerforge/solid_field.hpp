@@ -80,11 +80,10 @@ class SolidField {
     Probe(Probe&&) noexcept;
     /// Signed distance (m; < 0 inside), trilinear. Outside the narrow band: ± the band width.
     double phi(const Vec3& p_B);
-    /// φ and the gradient of the trilinear interpolant within p's cell, in one cell read
-    /// (cheap; piecewise constant from cell to cell, so the smooth gradient() is for normals).
-    double phi_gradient(const Vec3& p_B, Vec3& g_B);
-    /// phi_gradient's φ alone; cell_gradient() then gives its gradient from the same cell read
-    /// (until the next probe), for the few samples that turn out to be inside.
+    /// φ, trilinear from the 8 voxels of p's cell in one cell read (the value phi() gives);
+    /// cell_gradient() then gives the interpolant's own gradient in that cell (until the next
+    /// probe), for the few samples that turn out to be inside: cheap, and piecewise constant
+    /// from cell to cell, so the smooth gradient() is for normals.
     double phi_cell(const Vec3& p_B);
     Vec3 cell_gradient() const;
     /// Gradient of the interpolated field by central differences one voxel apart (|∇φ| ≈ 1 in
