@@ -788,9 +788,9 @@ class OdeWorld final : public World {
   // kAtMinus: no row; the bound's force is applied to both bodies), or in between (kBounded). The
   // solve is then checked against the bounded problem's conditions: a free axis's friction within
   // its bound, and a fixed axis's point not slipping along its friction (friction opposes
-  // slip; within kAlong_m_s). Where all hold, the solution is the bounded problem's own (to that
-  // speed): that problem's solution is unique (every row has a CFM, so its matrix is positive
-  // definite) and this one meets all its conditions. Otherwise the axes that failed are bounded and the first solve is taken again
+  // slip). Where all hold, the solution is the bounded problem's own: that problem's solution is
+  // unique (every row has a CFM, so its matrix is positive definite) and this one meets all its
+  // conditions. Otherwise the axes that failed are bounded and the first solve is taken again
   // (after two wrong guesses, with every axis bounded). Returns whether it must be taken again.
   static constexpr signed char kBounded = 0, kFree = 1, kAtPlus = 2, kAtMinus = 3;
   static constexpr double kInside = 0.8, kAtBound = 0.999;  // of last step's bound
@@ -836,14 +836,6 @@ class OdeWorld final : public World {
     if (a) dBodyAddForceAtPos(a, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
     if (b) dBodyAddForceAtPos(b, -f.x(), -f.y(), -f.z(), p.x(), p.y(), p.z());
   }
-  // A fixed axis's point that moves along its friction slower than this still holds its guess:
-  // it sticks with its friction at the bound, which the bounded problem allows (a bounded row at
-  // its bound with zero velocity). Without it, a point held at its bound (most of a lifted
-  // part's friction axes are, last step's slip below 1e-7 m/s) failed its guess at every
-  // rounding-sized reversal, and a fifth of the lift's steps took their first solve twice. A
-  // thousandth of kSlip_m_s, the speed Coulomb's check counts as slipping: over the protocol's
-  // 0.55 s lift at most 0.06 µm against the friction.
-  static constexpr double kAlong_m_s = 1e-7;
   // wrong_guesses: the step's count so far
   bool guess_failed(int& wrong_guesses) {
     bool failed = false;
@@ -854,7 +846,7 @@ class OdeWorld final : public World {
         if (g == kBounded) continue;
         const Vec3 d = axis(i, k);
         const bool holds = g == kFree ? std::abs(contacts_[i].f_a_W.dot(d)) <= bound_N_[i]
-                                      : fixed_sign(g) * slip_velocity(points_[i]).dot(d) <= kAlong_m_s;
+                                      : fixed_sign(g) * slip_velocity(points_[i]).dot(d) <= 0;
         if (holds) continue;
         guess_[i][k] = kBounded;
         pressed_[i] = 0;
