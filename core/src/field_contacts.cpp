@@ -78,26 +78,33 @@ class FieldContactQuery final : public ContactQuery {
              std::vector<ContactPoint>& out);
   void remember(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, const std::vector<ContactPoint>& out,
                 std::size_t first);
-  // The samples of one body that were within kMarginVoxels of the other's field when `near`
-  // was listed, with the relative pose then: while the bodies have moved less than that
-  // margin / kLipschitz relative to each other, no other sample can have reached the field.
+  // The samples of one body within kMarginVoxels of the other's field when they were listed,
+  // and how far outside all the others were, region by region: while a region has moved less
+  // than its clearance / kLipschitz relative to the field, none of its unlisted samples can
+  // have reached it. A region is a tree node that a walk culled, or a leaf it visited (its
+  // unlisted samples), each with the relative pose of the walk that found it: a full walk's,
+  // or that of a later walk of only the regions that had moved too far (a large body turning a
+  // little moves its far side a lot, and a part pushed across its pocket moves near the pocket
+  // first). So a walk visits what may have come near, not the whole body again.
   struct NearList {
     bool valid = false;
-    Pose X_FS = Pose::Identity();
-    std::vector<int> near;
-    std::vector<double> phi;   // each near sample's φ when listed
-    std::vector<Vec3> p_F;     // and where it was in the field's frame
-    double clear_m = 0;        // every sample not listed was at least this far outside (≥ 0)
-    // The same, region by region: a tree node that the walk culled, or a leaf it visited, and
-    // how far outside that node's unlisted samples were at least. A region that has moved less
-    // than its clearance / kLipschitz keeps them outside; a large body turning a little moves
-    // its far side a lot, which clear_m alone (the whole body's motion) must assume everywhere.
+    std::vector<Pose> X_FS;      // per walk since the last full one: the relative pose then
+    std::vector<double> clear_m;  // per walk: the nearest clearance among its regions (∞: none)
     struct Region {
       int node;
       double clear_m;
+      int walk;
     };
     std::vector<Region> regions;
+    struct Listed {
+      int sample;
+      double phi;  // its φ when last probed
+      Vec3 p_F;    // and where it was then in the field's frame
+    };
+    std::vector<Listed> near;   // in sample order (a full walk's order)
+    std::vector<char> listed;   // per sample: in near
   };
+  static constexpr std::size_t kMaxWalks = 8;  // partial walks before the next full one
   void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
   void emit(int a, int b, const std::vector<Pose>& X_WB, bool manifold, std::vector<ContactPoint>& out);
@@ -109,6 +116,8 @@ class FieldContactQuery final : public ContactQuery {
   std::vector<double> dist_;
   std::vector<std::size_t> picked_;
   std::vector<NearList> near_;  // two per pair: a's samples in b's field, b's in a's
+  std::vector<int> walk_from_;  // a partial walk's scratch: the nodes of the regions it walks again
+  std::vector<char> walk_moved_;  // per walk of a list: some of its regions may have moved too far
   std::vector<int> emitted_side_;  // per point of out: its candidate's side (see Candidate)
   std::vector<UnitCache> units_;   // one per body (its ground unit), then one per pair
 };
@@ -284,6 +293,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   const double margin = kMarginVoxels * voxel;
   // both fields sampled: each side's samples stand for half of the touching area
   const double share = 0.5;
+  constexpr double kNone = std::numeric_limits<double>::infinity();
   // right after the sample's probe: its gradient comes from the cell that probe read
   auto take_if_inside = [&](int i, double phi, const Vec3& p_F) {
     if (phi >= 0) return;
@@ -303,84 +313,138 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);
     cand_.push_back({X_WB[s_body] * smp.p_B, p_F, -phi, share * smp.area_m2, side, i, field, dir_W});
   };
-  // Whether every sample not listed is still outside: at once when the whole body has moved
-  // less than the nearest of them allows, else region by region.
-  auto unlisted_outside = [&] {
-    if (!list.valid) return false;
-    const Motion m(list.X_FS, X_FS);
-    const SampleNode& root = s.nodes()[0];
-    if (kLipschitz * m.of(root.centre_B, root.radius_m) < list.clear_m) return true;
-    for (const NearList::Region& r : list.regions) {
-      const SampleNode& n = s.nodes()[static_cast<std::size_t>(r.node)];
-      if (kLipschitz * m.of(n.centre_B, n.radius_m) >= r.clear_m) return false;
-    }
-    return true;
-  };
-  if (unlisted_outside()) {
-    for (std::size_t k = 0; k < list.near.size(); ++k) {
-      const int i = list.near[k];
-      const Vec3 p_F = X_FS * s.samples()[i].p_B;
-      // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
-      if (list.phi[k] - kLipschitz * (p_F - list.p_F[k]).norm() > kSkipSlack_m) continue;
-      const double phi = probe.phi_cell(p_F);
-      take_if_inside(i, phi, p_F);
-    }
-    return;
-  }
-  list.valid = true;
-  list.X_FS = X_FS;
-  list.near.clear();
-  list.phi.clear();
-  list.p_F.clear();
-  list.regions.clear();
-  // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
-  // interpolant is above the margin
-  const double reach = margin + voxel;
-  // How far outside each region's unlisted samples are: a culled node's at least its bound less
-  // a voxel (the interpolant's undershoot), a probed sample its φ. The nearest of them is the
-  // list's clear_m: bodies apart keep their empty list until they have moved that far, not
-  // only the margin. The leaf being visited (its samples come right after cannot_reach passed
-  // it) gathers the clearance of its unlisted samples so far.
-  int leaf = -1;
-  double leaf_clear = std::numeric_limits<double>::infinity();
-  auto close_leaf = [&] {
-    if (leaf >= 0 && leaf_clear < std::numeric_limits<double>::infinity()) list.regions.push_back({leaf, leaf_clear});
-    leaf = -1;
-    leaf_clear = std::numeric_limits<double>::infinity();
-  };
-  auto unlisted = [&](double clear_m) { leaf_clear = std::min(leaf_clear, clear_m); };
   const SampleNode* nodes = s.nodes().data();
-  auto cannot_reach = [&](const SampleNode& n) {
-    close_leaf();
-    const double lb = f.lower_bound(X_FS * n.centre_B) - n.radius_m;
-    if (lb <= reach) {
-      if (n.left < 0) leaf = static_cast<int>(&n - nodes);
-      return false;
+  // Which regions may have come within reach since their walk: per walk at once where the
+  // whole body has moved less than its nearest region allows, else region by region.
+  bool full = !list.valid;
+  walk_from_.clear();
+  if (!full) {
+    walk_moved_.assign(list.X_FS.size(), 0);
+    bool any = false;
+    for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
+      const Motion m(list.X_FS[w], X_FS);
+      if (kLipschitz * m.of(nodes[0].centre_B, nodes[0].radius_m) >= list.clear_m[w]) walk_moved_[w] = any = true;
     }
-    list.regions.push_back({static_cast<int>(&n - nodes), lb - voxel});
-    return true;
-  };
-  auto probe_sample = [&](int i) {
-    const Vec3 p_F = X_FS * s.samples()[i].p_B;
-    // the coarse bound first: one array read against the fine field's eight
-    if (const double lb = f.lower_bound(p_F); lb > reach) {
-      unlisted(lb - voxel);
-      return;
+    if (any) {
+      std::size_t kept = 0;
+      for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
+        if (!walk_moved_[w]) continue;
+        const Motion m(list.X_FS[w], X_FS);
+        for (NearList::Region& r : list.regions)
+          if (r.walk == static_cast<int>(w) && kLipschitz * m.of(nodes[r.node].centre_B, nodes[r.node].radius_m) >= r.clear_m) {
+            walk_from_.push_back(r.node);
+            r.walk = -1;  // walked again below
+          }
+      }
+      for (const NearList::Region& r : list.regions)
+        if (r.walk >= 0) list.regions[kept++] = r;
+      list.regions.resize(kept);
+      // too many walks kept apart: start again from a full one (the list would only grow)
+      if (!walk_from_.empty() && list.X_FS.size() >= kMaxWalks) full = true;
     }
+  }
+  if (full) {
+    list.valid = true;
+    list.X_FS.clear();
+    list.clear_m.clear();
+    list.regions.clear();
+    list.near.clear();
+    list.listed.assign(s.samples().size(), 0);
+    walk_from_.assign(1, 0);
+  }
+  if (!walk_from_.empty()) {
+    // Walk the tree below each node of walk_from_ (the root for a full walk) at this pose: list
+    // the samples within the margin that are not listed yet, and record the clearance of the
+    // rest. A full walk takes the samples inside as it goes; a partial one leaves that to the
+    // pass over the list below, which sees its new samples at the pose they were listed at.
+    const int walk = static_cast<int>(list.X_FS.size());
+    list.X_FS.push_back(X_FS);
+    list.clear_m.push_back(kNone);
+    const std::size_t first_new = list.near.size();
+    // the coarse bound is ≤ φ, and the interpolant ≥ φ − √3/2 voxel: above margin + voxel the
+    // interpolant is above the margin
+    const double reach = margin + voxel;
+    // How far outside each region's unlisted samples are: a culled node's at least its bound
+    // less a voxel (the interpolant's undershoot), a probed sample its φ. The leaf being
+    // visited (its samples come right after cannot_reach passed it) gathers the clearance of
+    // its unlisted samples so far.
+    int leaf = -1;
+    double leaf_clear = kNone;
+    auto close_leaf = [&] {
+      if (leaf >= 0 && leaf_clear < kNone) list.regions.push_back({leaf, leaf_clear, walk});
+      leaf = -1;
+      leaf_clear = kNone;
+    };
+    auto unlisted = [&](double clear_m) { leaf_clear = std::min(leaf_clear, clear_m); };
+    auto cannot_reach = [&](const SampleNode& n) {
+      close_leaf();
+      const double lb = f.lower_bound(X_FS * n.centre_B) - n.radius_m;
+      if (lb <= reach) {
+        if (n.left < 0) leaf = static_cast<int>(&n - nodes);
+        return false;
+      }
+      list.regions.push_back({static_cast<int>(&n - nodes), lb - voxel, walk});
+      return true;
+    };
+    auto probe_sample = [&](int i) {
+      if (list.listed[static_cast<std::size_t>(i)]) return;  // probed from the list below
+      const Vec3 p_F = X_FS * s.samples()[i].p_B;
+      // the coarse bound first: one array read against the fine field's eight
+      if (const double lb = f.lower_bound(p_F); lb > reach) {
+        unlisted(lb - voxel);
+        return;
+      }
+      const double phi = probe.phi_cell(p_F);
+      if (phi >= margin) {
+        unlisted(phi);
+        return;
+      }
+      list.near.push_back({i, phi, p_F});
+      list.listed[static_cast<std::size_t>(i)] = 1;
+      if (full) take_if_inside(i, phi, p_F);
+    };
+    for (const int node : walk_from_) {
+      s.for_each_sample(cannot_reach, probe_sample, stack_, node);
+      close_leaf();
+    }
+    if (!full) {
+      // the new samples into sample order, as a full walk lists them
+      std::sort(list.near.begin() + static_cast<std::ptrdiff_t>(first_new), list.near.end(),
+                [](const NearList::Listed& x, const NearList::Listed& y) { return x.sample < y.sample; });
+      std::inplace_merge(list.near.begin(), list.near.begin() + static_cast<std::ptrdiff_t>(first_new), list.near.end(),
+                         [](const NearList::Listed& x, const NearList::Listed& y) { return x.sample < y.sample; });
+    }
+    // each walk's nearest clearance, over the regions it still has; a walk left without any
+    // is dropped
+    std::fill(list.clear_m.begin(), list.clear_m.end(), kNone);
+    for (const NearList::Region& r : list.regions)
+      list.clear_m[static_cast<std::size_t>(r.walk)] = std::min(list.clear_m[static_cast<std::size_t>(r.walk)], r.clear_m);
+    walk_moved_.assign(list.X_FS.size(), 0);  // reused: the walks' new indices
+    std::size_t walks = 0;
+    for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
+      if (list.clear_m[w] == kNone) continue;
+      walk_moved_[w] = static_cast<char>(walks);
+      list.X_FS[walks] = list.X_FS[w];
+      list.clear_m[walks++] = list.clear_m[w];
+    }
+    list.X_FS.resize(walks);
+    list.clear_m.resize(walks);
+    for (NearList::Region& r : list.regions) r.walk = walk_moved_[static_cast<std::size_t>(r.walk)];
+    if (full) return;
+  }
+  // The listed samples, in sample order: each is probed unless it cannot be inside — its φ when
+  // last probed was more than how far φ can have fallen since (kLipschitz times how far it
+  // moved). A probe renews that φ and place, so a sample sliding past the field at a distance
+  // is probed again only once it has moved half that distance since.
+  for (NearList::Listed& l : list.near) {
+    const Vec3 p_F = X_FS * s.samples()[l.sample].p_B;
+    // still at φ ≥ 0 wherever it went, so not inside: not probed (kSkipSlack_m against rounding)
+    if (l.phi - kLipschitz * (p_F - l.p_F).norm() > kSkipSlack_m) continue;
     const double phi = probe.phi_cell(p_F);
-    if (phi >= margin) {
-      unlisted(phi);
-      return;
-    }
-    list.near.push_back(i);
-    list.phi.push_back(phi);
-    list.p_F.push_back(p_F);
-    take_if_inside(i, phi, p_F);
-  };
-  s.for_each_sample(cannot_reach, probe_sample, stack_);
-  close_leaf();
-  list.clear_m = std::numeric_limits<double>::infinity();
-  for (const NearList::Region& r : list.regions) list.clear_m = std::min(list.clear_m, r.clear_m);
+    l.phi = phi;
+    l.p_F = p_F;
+    take_if_inside(l.sample, phi, p_F);
+  }
 }
 
 void FieldContactQuery::collect_ground(int body, const Pose& X_WB) {

@@ -50,12 +50,14 @@ class SolidField {
   const FieldSettings& settings() const { return settings_; }
   /// A cheap lower bound of the signed distance φ(p_B) (coarse field, or the bounding box).
   double lower_bound(const Vec3& p_B) const;
-  /// Walks the sample tree: `skip(node)` true prunes a node with everything below it; each
-  /// leaf that is not pruned gets `visit(sample index)` for its samples, in tree order (a
-  /// fixed order). `stack` is the caller's scratch, so a walk allocates nothing once grown.
+  /// Walks the sample tree (from node `root`, the whole tree by default): `skip(node)` true
+  /// prunes a node with everything below it; each leaf that is not pruned gets `visit(sample
+  /// index)` for its samples, in tree order, which is the samples' index order (a node holds
+  /// samples [begin, end), its left child the first half). `stack` is the caller's scratch, so
+  /// a walk allocates nothing once grown.
   template <class Skip, class Visit>
-  void for_each_sample(Skip skip, Visit visit, std::vector<int>& stack) const {
-    stack.assign(1, 0);
+  void for_each_sample(Skip skip, Visit visit, std::vector<int>& stack, int root = 0) const {
+    stack.assign(1, root);
     while (!stack.empty()) {
       const SampleNode& n = nodes_[stack.back()];
       stack.pop_back();
