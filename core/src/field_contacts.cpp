@@ -269,14 +269,14 @@ void FieldContactQuery::remember(UnitCache& u, int a, int b, const std::vector<P
 // times how far it moved), it cannot be inside, and is not probed either — a part resting in
 // its pocket probes only the samples that touch.
 constexpr double kLipschitz = 2.0;  // ≥ √3, the interpolant's bound
-// The margin, in fine voxels: the list holds every sample within it, and stands while the bodies
-// move less than margin / kLipschitz. Wider lists are checked cheaply (a listed sample that
-// cannot have reached the field is not probed) and walked again half as often as at one voxel:
-// a part pushed across its pocket moves 0.1–0.26 mm a step (simulate bracket ifm --perturb 100:
-// 2.41 / 2.55 / 2.39 s at 1 voxel, 2.36 / 2.36 / 2.33 s at 2, the records identical). At most 2:
-// the margin plus a voxel (`reach` in collect) stays within the fine band's 3 outside, so
-// "within the margin" is a real distance and not the band's background value.
-constexpr double kMarginVoxels = 2.0;
+// The margin, in fine voxels: the list holds every sample within it. A wider list is walked
+// again less often but checks more samples at every step; since a walk visits only the regions
+// that may have moved too far, the narrow one costs least (callgrind, find_tracked over
+// simulate bracket ifm --perturb 20: 1.54 G instructions at 1 voxel, 1.59 G at 1.5, 1.60 G at 2;
+// full walks at 1 voxel: 1.66 G). At most 2: the margin plus a voxel (`reach` in collect)
+// stays within the fine band's 3 outside, so "within the margin" is a real distance and not
+// the band's background value.
+constexpr double kMarginVoxels = 1.0;
 // A listed sample whose φ then was more than its possible fall since is outside now and not
 // probed; this slack (far above the interpolant's rounding, far below any contact depth) keeps
 // the test on the safe side.
