@@ -348,8 +348,10 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     list.X_FS.clear();
     list.clear_m.clear();
     list.regions.clear();
+    // unmark what was listed (clearing every sample's mark was 1.7 % of the contact search)
+    if (list.listed.size() != s.samples().size()) list.listed.assign(s.samples().size(), 0);
+    for (const NearList::Listed& l : list.near) list.listed[static_cast<std::size_t>(l.sample)] = 0;
     list.near.clear();
-    list.listed.assign(s.samples().size(), 0);
     walk_from_.assign(1, 0);
   }
   if (!walk_from_.empty()) {
