@@ -257,17 +257,17 @@ void FieldContactQuery::remember(UnitCache& u, int a, int b, const std::vector<P
 }
 
 // The samples of body s inside the field of body f. Which samples can be inside is known from
-// the last full walk while the bodies have moved little relative to each other (NearList):
+// the walks of the tree while the bodies have moved little relative to each other (NearList):
 // the fine field's trilinear interpolant changes by at most kLipschitz per metre (each partial
 // derivative is a blend of neighbouring voxel differences, each at most one voxel for a
-// distance field), so a sample that was the margin or more outside cannot be inside before
-// one body has moved margin / kLipschitz. A full walk skips the tree's nodes whose sphere
-// cannot come within the margin of f (by its coarse lower bound) and lists the samples within it.
-// Either way every sample that is inside is found and the result is that of a full walk:
-// the list only saves the walk and the probes of samples far from the surface. A listed
-// sample keeps its φ of then: while that exceeds how far φ can have fallen since (kLipschitz
-// times how far it moved), it cannot be inside, and is not probed either — a part resting in
-// its pocket probes only the samples that touch.
+// distance field), so a sample that was c or more outside cannot be inside before its region
+// has moved c / kLipschitz. A walk skips the tree's nodes whose sphere cannot come within the
+// margin of f (by its coarse lower bound) and lists the samples within it; a region that has
+// moved too far is walked again, alone. Either way every sample that is inside is found and
+// the result is that of a full walk: the list only saves the walk and the probes of samples
+// far from the surface. A listed sample keeps its φ of its last probe: while that exceeds how
+// far φ can have fallen since (kLipschitz times how far it moved), it cannot be inside, and is
+// not probed either — a part resting in its pocket probes only the samples that touch.
 constexpr double kLipschitz = 2.0;  // ≥ √3, the interpolant's bound
 // The margin, in fine voxels: the list holds every sample within it. A wider list is walked
 // again less often but checks more samples at every step; since a walk visits only the regions
