@@ -46,6 +46,27 @@ struct Candidate {
 constexpr double kAgree = 0.99863;     // cos 3°
 constexpr double kSmoothNear = 0.99863;  // cos 3°
 
+// How far any point of a solid within the sphere (centre c, radius r, in its own frame) moves
+// between poses X0 and X: X p − X0 p = (R − R0)(p − c) + (X c − X0 c), so at most
+// |X c − X0 c| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the rotation θ
+// between them. About the samples' own centre, not the body's origin: a body whose origin lies
+// off its surface (a part's mesh origin at a corner, a fixture's in the plate) would otherwise
+// count its rotations at a lever arm up to twice its size.
+struct Sphere {
+  Vec3 c = Vec3::Zero();
+  double r = 0;
+};
+// The motion from X0 to X, ready to bound many spheres: X c − X0 c = D c + dt.
+struct Motion {
+  Motion(const Pose& X0, const Pose& X)
+      : D(X.linear() - X0.linear()), dt(X.translation() - X0.translation()),
+        rot(std::sqrt(std::max(0.0, 3.0 - (X0.linear().transpose() * X.linear()).trace()))) {}
+  double of(const Vec3& c, double r) const { return (D * c + dt).norm() + rot * r; }
+  Mat3 D;
+  Vec3 dt;
+  double rot;  // ‖R − R0‖₂
+};
+
 class FieldContactModel;
 
 class FieldContactQuery final : public ContactQuery {
@@ -116,8 +137,17 @@ class FieldContactQuery final : public ContactQuery {
   std::vector<double> dist_;
   std::vector<std::size_t> picked_;
   std::vector<NearList> near_;  // two per pair: a's samples in b's field, b's in a's
-  std::vector<int> walk_from_;  // a partial walk's scratch: the nodes of the regions it walks again
-  std::vector<char> walk_moved_;  // per walk of a list: some of its regions may have moved too far
+  // A collect's scratch: per walk of the list, its motion since and whether its nearest region
+  // may have moved too far; the nodes of the regions walked again; the walks' new indices once
+  // those without regions are dropped.
+  struct WalkMotion {
+    WalkMotion(const Pose& X0, const Pose& X) : motion(X0, X) {}
+    Motion motion;
+    bool moved = false;
+  };
+  std::vector<WalkMotion> moved_;
+  std::vector<int> walk_from_;
+  std::vector<int> walk_index_;
   std::vector<int> emitted_side_;  // per point of out: its candidate's side (see Candidate)
   std::vector<UnitCache> units_;   // one per body (its ground unit), then one per pair
 };
@@ -180,26 +210,6 @@ void FieldContactQuery::find_tracked(const std::vector<Pose>& X_WB, bool manifol
   }
 }
 
-// How far any point of a solid within the sphere (centre c, radius r, in its own frame) moves
-// between poses X0 and X: X p − X0 p = (R − R0)(p − c) + (X c − X0 c), so at most
-// |X c − X0 c| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the rotation θ
-// between them. About the samples' own centre, not the body's origin: a body whose origin lies
-// off its surface (a part's mesh origin at a corner, a fixture's in the plate) would otherwise
-// count its rotations at a lever arm up to twice its size.
-struct Sphere {
-  Vec3 c = Vec3::Zero();
-  double r = 0;
-};
-// The motion from X0 to X, ready to bound many spheres: X c − X0 c = D c + dt.
-struct Motion {
-  Motion(const Pose& X0, const Pose& X)
-      : D(X.linear() - X0.linear()), dt(X.translation() - X0.translation()),
-        rot(std::sqrt(std::max(0.0, 3.0 - (X0.linear().transpose() * X.linear()).trace()))) {}
-  double of(const Vec3& c, double r) const { return (D * c + dt).norm() + rot * r; }
-  Mat3 D;
-  Vec3 dt;
-  double rot;  // ‖R − R0‖₂
-};
 double motion_bound(const Pose& X0, const Pose& X, const Sphere& s) { return Motion(X0, X).of(s.c, s.r); }
 // The sphere of a field's samples: its sample tree's root (a field always has samples).
 Sphere samples_sphere(const SolidField& f) { return {f.nodes()[0].centre_B, f.nodes()[0].radius_m}; }
@@ -319,25 +329,23 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   bool full = !list.valid;
   walk_from_.clear();
   if (!full) {
-    walk_moved_.assign(list.X_FS.size(), 0);
+    // each walk's motion since, kept only for a walk whose nearest region may have moved too far
+    moved_.clear();
     bool any = false;
     for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
-      const Motion m(list.X_FS[w], X_FS);
-      if (kLipschitz * m.of(nodes[0].centre_B, nodes[0].radius_m) >= list.clear_m[w]) walk_moved_[w] = any = true;
+      moved_.emplace_back(list.X_FS[w], X_FS);
+      any |= moved_[w].moved = kLipschitz * moved_[w].motion.of(nodes[0].centre_B, nodes[0].radius_m) >= list.clear_m[w];
     }
     if (any) {
+      // the regions that have moved too far leave the list, to be walked again below
       std::size_t kept = 0;
-      for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
-        if (!walk_moved_[w]) continue;
-        const Motion m(list.X_FS[w], X_FS);
-        for (NearList::Region& r : list.regions)
-          if (r.walk == static_cast<int>(w) && kLipschitz * m.of(nodes[r.node].centre_B, nodes[r.node].radius_m) >= r.clear_m) {
-            walk_from_.push_back(r.node);
-            r.walk = -1;  // walked again below
-          }
+      for (const NearList::Region& r : list.regions) {
+        const WalkMotion& m = moved_[static_cast<std::size_t>(r.walk)];
+        if (m.moved && kLipschitz * m.motion.of(nodes[r.node].centre_B, nodes[r.node].radius_m) >= r.clear_m)
+          walk_from_.push_back(r.node);
+        else
+          list.regions[kept++] = r;
       }
-      for (const NearList::Region& r : list.regions)
-        if (r.walk >= 0) list.regions[kept++] = r;
       list.regions.resize(kept);
       // too many walks kept apart: start again from a full one (the list would only grow)
       if (!walk_from_.empty() && list.X_FS.size() >= kMaxWalks) full = true;
@@ -411,27 +419,27 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
     }
     if (!full) {
       // the new samples into sample order, as a full walk lists them
-      std::sort(list.near.begin() + static_cast<std::ptrdiff_t>(first_new), list.near.end(),
-                [](const NearList::Listed& x, const NearList::Listed& y) { return x.sample < y.sample; });
-      std::inplace_merge(list.near.begin(), list.near.begin() + static_cast<std::ptrdiff_t>(first_new), list.near.end(),
-                         [](const NearList::Listed& x, const NearList::Listed& y) { return x.sample < y.sample; });
+      auto by_sample = [](const NearList::Listed& x, const NearList::Listed& y) { return x.sample < y.sample; };
+      const auto new_begin = list.near.begin() + static_cast<std::ptrdiff_t>(first_new);
+      std::sort(new_begin, list.near.end(), by_sample);
+      std::inplace_merge(list.near.begin(), new_begin, list.near.end(), by_sample);
     }
     // each walk's nearest clearance, over the regions it still has; a walk left without any
     // is dropped
     std::fill(list.clear_m.begin(), list.clear_m.end(), kNone);
     for (const NearList::Region& r : list.regions)
       list.clear_m[static_cast<std::size_t>(r.walk)] = std::min(list.clear_m[static_cast<std::size_t>(r.walk)], r.clear_m);
-    walk_moved_.assign(list.X_FS.size(), 0);  // reused: the walks' new indices
+    walk_index_.assign(list.X_FS.size(), -1);
     std::size_t walks = 0;
     for (std::size_t w = 0; w < list.X_FS.size(); ++w) {
       if (list.clear_m[w] == kNone) continue;
-      walk_moved_[w] = static_cast<char>(walks);
+      walk_index_[w] = static_cast<int>(walks);
       list.X_FS[walks] = list.X_FS[w];
       list.clear_m[walks++] = list.clear_m[w];
     }
     list.X_FS.resize(walks);
     list.clear_m.resize(walks);
-    for (NearList::Region& r : list.regions) r.walk = walk_moved_[static_cast<std::size_t>(r.walk)];
+    for (NearList::Region& r : list.regions) r.walk = walk_index_[static_cast<std::size_t>(r.walk)];
     if (full) return;
   }
   // The listed samples, in sample order: each is probed unless it cannot be inside — its φ when
