@@ -152,7 +152,8 @@ class OdeWorld final : public World {
       if (j) dJointDestroy(j), j = nullptr;
     X_W0_ = X_WB;
     // awake, still for no step yet (sleep)
-    world_asleep_ = false;
+    world_asleep_ = carried_asleep_ = false;
+    carried_still_ = 0;
     for (std::size_t i = 0; i < asleep_.size(); ++i)
       if (asleep_[i]) dBodyEnable(bodies_[i]);
     still_.assign(bodies_.size(), 0);
@@ -176,12 +177,15 @@ class OdeWorld final : public World {
     dBodyID b = bodies_[desc_.base];
     const dReal *v0 = dBodyGetLinearVel(b), *w0 = dBodyGetAngularVel(b);
     if (Vec3(v0[0], v0[1], v0[2]) != v || Vec3(w0[0], w0[1], w0[2]) != w) world_asleep_ = false;
+    // the hand carrying the world asleep goes on at a velocity that changes by rounding alone
+    // (the grasp's moves are differences of positions); a real change wakes it (carry_asleep)
+    if ((v - Vec3(v0[0], v0[1], v0[2])).norm() > kSameVelocity_m_s || w != Vec3::Zero()) wake_carried();
     // the base's frame origin and its COM coincide (com_ is zero for kinematic bodies)
     dBodySetLinearVel(b, v.x(), v.y(), v.z());
     dBodySetAngularVel(b, w.x(), w.y(), w.z());
   }
   void set_finger_motor(double speed, double force) override {
-    if (speed != motor_speed_ || force != motor_force_) world_asleep_ = false;
+    if (speed != motor_speed_ || force != motor_force_) world_asleep_ = false, wake_carried();
     motor_speed_ = speed;
     motor_force_ = force;
   }
@@ -196,6 +200,7 @@ class OdeWorld final : public World {
     dBodyID b = bodies_[id];
     if (!b) return;
     world_asleep_ = false;
+    wake_carried();
     wake(id);
     const Vec3 p = X_WB * com_[id];
     dBodySetPosition(b, p.x(), p.y(), p.z());
@@ -225,8 +230,9 @@ class OdeWorld final : public World {
   // point elsewhere (plan_friction).
   void step() override {
     if (world_asleep_) return;  // nothing moves: the last step's contacts and forces stand (sleep)
-    if (desc_.base >= 0) drive_fingers();
     collide();
+    if (carried_asleep_ && carry_asleep()) return;  // carried by the hand (sleep)
+    if (desc_.base >= 0) drive_fingers();
     wake_touched();
     if (points_.empty()) {
       dWorldStep(world_, desc_.time_step_s);
@@ -511,6 +517,12 @@ class OdeWorld final : public World {
     return (d - d.dot(n) * n).normalized();
   }
   void aim_point(std::size_t i, const Vec3& slip) { dir1_[i] = friction_axis(dir1_[i], slip, points_[i].n_W); }
+  Vec3 linear_velocity(int id) const {  // of its centre of mass
+    dBodyID b = id < 0 ? nullptr : bodies_[id];
+    if (!b) return Vec3::Zero();
+    const dReal* v = dBodyGetLinearVel(b);
+    return Vec3(v[0], v[1], v[2]);
+  }
   Vec3 angular_velocity(int id) const {
     dBodyID b = id < 0 ? nullptr : bodies_[id];
     if (!b) return Vec3::Zero();
@@ -964,6 +976,72 @@ class OdeWorld final : public World {
       dBodySetLinearVel(bodies_[i], 0, 0, 0);
       dBodySetAngularVel(bodies_[i], 0, 0, 0);
     }
+    fall_asleep_carried();
+  }
+
+  // Sleep while the hand moves (docs/engines.md, ODE): a world whose hand has gone on at one
+  // velocity without turning for sleep_steps steps, every body awake still relative to it all
+  // that time, and none of them touching a body that does not move (the fixture, the ground, a
+  // body asleep), is the world at rest seen from a frame that moves at that velocity: Galilean
+  // invariance says its next state is this one carried along, with the same forces. So such
+  // a world is not solved again: every body that moves goes on at the hand's velocity
+  // (carry_asleep) until a command changes, or a body that moves touches one that does not.
+  static constexpr double kSameVelocity_m_s = 1e-9;  // a change of the hand's velocity below this is rounding
+  void fall_asleep_carried() {
+    if (desc_.base < 0) return;
+    const Vec3 v_B = linear_velocity(desc_.base);
+    if (v_B == Vec3::Zero() || angular_velocity(desc_.base) != Vec3::Zero()) {
+      carried_still_ = 0;
+      return;
+    }
+    bool still = true;
+    for (std::size_t i = 0; i < bodies_.size() && still; ++i) {
+      if (!dynamic(i) || asleep_[i]) continue;
+      const int id = static_cast<int>(i);
+      still = (linear_velocity(id) - v_B).norm() < set_.sleep_speed_m_s && angular_velocity(id).norm() < set_.sleep_spin_rad_s;
+    }
+    for (std::size_t k = 0; k < points_.size() && still; ++k) still = !touches_still(points_[k]);
+    carried_still_ = still ? carried_still_ + 1 : 0;
+    if (carried_still_ < static_cast<unsigned>(set_.sleep_steps)) return;
+    carried_asleep_ = true;
+    carried_points_.clear();
+    for (std::size_t k = 0; k < points_.size(); ++k)
+      carried_points_.push_back({points_[k].body_a, points_[k].body_b, points_[k].feature, contacts_[k].f_a_W, remembered(k)});
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (!dynamic(i) || asleep_[i]) continue;
+      dBodySetLinearVel(bodies_[i], v_B.x(), v_B.y(), v_B.z());
+      dBodySetAngularVel(bodies_[i], 0, 0, 0);
+    }
+  }
+  // A point between a body that moves and one that does not.
+  bool touches_still(const ContactPoint& p) const { return moves(p.body_a) != moves(p.body_b); }
+  // One step of the world carried asleep, with this step's contacts found (collide): false, and
+  // awake, when they are not the points it fell asleep with (a body that moves has touched one
+  // that does not), to be solved as any step.
+  bool carry_asleep() {
+    bool same = points_.size() == carried_points_.size();
+    for (std::size_t k = 0; k < points_.size() && same; ++k) {
+      const AsleepPoint& q = carried_points_[k];
+      same = q.a == points_[k].body_a && q.b == points_[k].body_b && q.feature == points_[k].feature;
+    }
+    if (!same) {
+      wake_carried();
+      return false;
+    }
+    for (std::size_t k = 0; k < points_.size(); ++k) contacts_[k].f_a_W = carried_points_[k].f_a_W;
+    const Vec3 v_B = linear_velocity(desc_.base);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (!moves(static_cast<int>(i))) continue;
+      const dReal* p = dBodyGetPosition(bodies_[i]);
+      const Vec3 p_next = Vec3(p[0], p[1], p[2]) + desc_.time_step_s * v_B;
+      dBodySetPosition(bodies_[i], p_next.x(), p_next.y(), p_next.z());
+      dBodySetLinearVel(bodies_[i], v_B.x(), v_B.y(), v_B.z());
+    }
+    return true;
+  }
+  void wake_carried() {
+    carried_asleep_ = false;
+    carried_still_ = 0;
   }
   // A contact point of a body asleep, as it was when it fell asleep (its sample: `feature`).
   struct AsleepPoint {
@@ -1012,6 +1090,9 @@ class OdeWorld final : public World {
   std::vector<dJointFeedback> patch_fb_;  // per patch: its friction joint's, its torsion motor's
   std::vector<Remembered> last_;  // last step's points and normal forces
   bool world_asleep_ = false;             // sleep: every body still, steps are skipped
+  bool carried_asleep_ = false;           // sleep: every body still relative to the hand, carried along
+  unsigned carried_still_ = 0;            // steps the world has been still relative to the moving hand
+  std::vector<AsleepPoint> carried_points_;  // the contacts it fell asleep with, and their forces
   std::vector<unsigned> still_;           // per body: steps it has been still for
   std::vector<char> asleep_;              // per body: asleep (disabled in ODE)
   std::vector<AsleepPoint> asleep_points_;
