@@ -138,11 +138,27 @@ struct SolidField::Probe::Impl {
     return acc.getValue(c);
   }
   // OpenVDB's own trilinear sampler (it takes any object with getValue(Coord)): the same
-  // arithmetic on the same values as sampling the grid through its accessor.
+  // arithmetic on the same values as sampling the grid through its accessor. It asks for the
+  // cell's 8 voxels one by one; they are read here in one go (corners) and handed to it from
+  // a view of that cell.
   double sample(const Vec3& p) const {
     const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
-    return openvdb::tools::BoxSampler::sample(*this, ijk);
+    CellView cell;
+    cell.origin = openvdb::Coord(openvdb::math::Floor(ijk[0]), openvdb::math::Floor(ijk[1]), openvdb::math::Floor(ijk[2]));
+    double v8[2][2][2];
+    corners(cell.origin, v8);
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) cell.v[i][j][k] = static_cast<float>(v8[i][j][k]);  // voxels are floats: exact
+    return openvdb::tools::BoxSampler::sample(cell, ijk);
   }
+  // One cell's 8 voxels as the sampler reads a tree (it asks only for these).
+  struct CellView {
+    using ValueType = float;
+    openvdb::Coord origin;
+    float v[2][2][2];
+    float getValue(const openvdb::Coord& c) const { return v[c.x() - origin.x()][c.y() - origin.y()][c.z() - origin.z()]; }
+  };
   // The 8 voxel values of the cell at c: from the leaf table, or through the accessor where the
   // cell reaches beyond the table's box.
   void corners(const openvdb::Coord& c, double v[2][2][2]) const {
