@@ -302,35 +302,46 @@ TEST(OdeSleep, APartHeldStillSleepsWithTheHandUntilTheHandMoves) {
   EXPECT_NEAR(w->body_state(1).X_WB.translation().z() - X_held.translation().z(), 0.005, 0.0005) << "woken by the hand's move";
 }
 
+// The cube of cube_pinch on ODE with μ 0.4, gripped on its slab at 10 N (2 μ F = 8 N against
+// its 0.49 N of weight), `sleep_steps` as given.
+std::unique_ptr<World> gripped_cube(const std::vector<Pose>& X, const std::string& sleep_steps) {
+  ModelDesc d = cube_pinch(X);
+  d.material = {0.4, 0.4, 0.4, 0};
+  d.settings = {{"sleep_steps", sleep_steps}};
+  std::unique_ptr<World> w = Registry::global().create<Engine>("ode")->compile(d)->make_world();
+  w->reset(X);
+  w->set_finger_motor(0.02, 10);
+  for (int i = 0; i < 300; ++i) w->step();
+  return w;
+}
+// The hand moved along z at v for one step, its velocity set as the grasp protocol sets it: a
+// difference of positions (rounding changes it a little from step to step).
+void step_hand_along_z(World& w, double v_m_s, int i) {
+  const double dt = 0.001;
+  w.set_base_velocity(Vec3(0, 0, (v_m_s * (i + 1) * dt - v_m_s * i * dt) / dt), Vec3::Zero());
+  w.step();
+}
+Pose X_GO(const World& w) { return w.body_state(2).X_WB.inverse() * w.body_state(1).X_WB; }
+
 // Sleep while the hand moves (docs/engines.md, ODE): a cube pinched and lifted at a constant
 // speed is, once it is still in the fingers, the world at rest seen from a frame moving with the
 // hand; carried along unsolved, it must end where a world solved at every step ends, its
-// contacts carrying its weight, and wake as the hand stops. The base's velocity is set every
-// step as the grasp protocol sets it, a difference of positions (rounding changes it a little).
+// contacts carrying its weight, and wake as the hand stops.
 TEST(OdeSleep, APartLiftedAtAConstantSpeedIsCarriedAsleepByTheHand) {
-  const auto engine = Registry::global().create<Engine>("ode");
-  const double m = 0.05, v_lift = 0.05, dt = 0.001;
+  const double m = 0.05;
   const std::vector<Pose> X = pinch_poses(make_pose(Vec3(0, 0, 0.0005), Vec3::Zero()), make_pose(Vec3(0, 0, 0.015), Vec3::Zero()));
   struct Seen {
     Pose X_GO_early, X_GO_late, X_WO_lifted, X_WO_held;
     double up_N = 0;
   };
   auto run = [&](const std::string& sleep_steps) {
-    ModelDesc d = cube_pinch(X);
-    d.material = {0.4, 0.4, 0.4, 0};
-    d.settings = {{"sleep_steps", sleep_steps}};
-    const std::unique_ptr<World> w = engine->compile(d)->make_world();
-    w->reset(X);
-    w->set_finger_motor(0.02, 10);  // 2 μ F = 8 N against 0.49 N
-    for (int i = 0; i < 300; ++i) w->step();
-    auto X_GO = [&] { return w->body_state(2).X_WB.inverse() * w->body_state(1).X_WB; };
+    const std::unique_ptr<World> w = gripped_cube(X, sleep_steps);
     Seen r;
-    for (int i = 0; i < 400; ++i) {  // 20 mm up
-      w->set_base_velocity(Vec3(0, 0, (v_lift * (i + 1) * dt - v_lift * i * dt) / dt), Vec3::Zero());
-      w->step();
-      if (i == 199) r.X_GO_early = X_GO();
+    for (int i = 0; i < 400; ++i) {  // 20 mm up at 0.05 m/s
+      step_hand_along_z(*w, 0.05, i);
+      if (i == 199) r.X_GO_early = X_GO(*w);
     }
-    r.X_GO_late = X_GO();
+    r.X_GO_late = X_GO(*w);
     r.X_WO_lifted = w->body_state(1).X_WB;
     for (const Contact& c : w->contacts())
       if (c.body_a == 1 || c.body_b == 1) r.up_N += (c.body_a == 1 ? 1.0 : -1.0) * c.f_a_W.z();
@@ -352,31 +363,21 @@ TEST(OdeSleep, APartLiftedAtAConstantSpeedIsCarriedAsleepByTheHand) {
 // pinched, lifted 5 mm off the slab and lowered at a constant speed reaches the slab and must stop on
 // it, sliding up in the fingers as the hand goes on down, as in a world solved at every step.
 TEST(OdeSleep, APartCarriedAsleepWakesWhenItMeetsTheFixture) {
-  const auto engine = Registry::global().create<Engine>("ode");
-  const double v = 0.02, dt = 0.001;
   const std::vector<Pose> X = pinch_poses(make_pose(Vec3(0, 0, 0.0005), Vec3::Zero()), make_pose(Vec3(0, 0, 0.015), Vec3::Zero()));
   struct Seen {
     Pose X_GO_early, X_GO_late, X_WO_end;
   };
   auto run = [&](const std::string& sleep_steps) {
-    ModelDesc d = cube_pinch(X);
-    d.material = {0.4, 0.4, 0.4, 0};
-    d.settings = {{"sleep_steps", sleep_steps}};
-    const std::unique_ptr<World> w = engine->compile(d)->make_world();
-    w->reset(X);
-    w->set_finger_motor(0.02, 10);  // 8 N of friction against 0.49 N of weight
-    for (int i = 0; i < 300; ++i) w->step();
+    const std::unique_ptr<World> w = gripped_cube(X, sleep_steps);
     w->set_base_velocity(Vec3(0, 0, 0.05), Vec3::Zero());  // 5 mm up
     for (int i = 0; i < 100; ++i) w->step();
     w->set_base_velocity(Vec3::Zero(), Vec3::Zero());
     for (int i = 0; i < 100; ++i) w->step();
-    auto X_GO = [&] { return w->body_state(2).X_WB.inverse() * w->body_state(1).X_WB; };
     Seen r;
-    for (int i = 0; i < 265; ++i) {  // 5.3 mm down: the cube meets the slab after ~5 mm
-      w->set_base_velocity(Vec3(0, 0, -(v * (i + 1) * dt - v * i * dt) / dt), Vec3::Zero());
-      w->step();
-      if (i == 100) r.X_GO_early = X_GO();
-      if (i == 200) r.X_GO_late = X_GO();
+    for (int i = 0; i < 265; ++i) {  // 5.3 mm down at 0.02 m/s: the cube meets the slab after ~5 mm
+      step_hand_along_z(*w, -0.02, i);
+      if (i == 100) r.X_GO_early = X_GO(*w);
+      if (i == 200) r.X_GO_late = X_GO(*w);
     }
     r.X_WO_end = w->body_state(1).X_WB;
     return r;
