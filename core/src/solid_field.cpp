@@ -70,6 +70,7 @@ class LeafTable {
   // when all 8 lie in the table's box: per axis the cell's two voxels lie in one leaf or in two
   // neighbouring ones, so the (up to 8) leaves come from two indices per axis.
   bool cell(const openvdb::Coord& c, double v[2][2][2]) const {
+    if (cell_in_one_leaf(c, v)) return true;
     int leaf[3][2], local[3][2];
     for (int a = 0; a < 3; ++a) {
       const int x = c[a] - origin_[a];
@@ -89,6 +90,27 @@ class LeafTable {
           v[i][j][k] = d ? d[ij | local[2][k]] : tile_[s];
         }
       }
+    return true;
+  }
+  // cell() where the cell lies inside one block (two thirds of the probes): one slot, and the
+  // 8 voxels at fixed offsets in its leaf's buffer (z fastest, then y, then x).
+  bool cell_in_one_leaf(const openvdb::Coord& c, double v[2][2][2]) const {
+    const int x = c.x() - origin_.x(), y = c.y() - origin_.y(), z = c.z() - origin_.z();
+    constexpr int kLast = kDim - 1;
+    if (x < 0 || y < 0 || z < 0 || (x & kLast) == kLast || (y & kLast) == kLast || (z & kLast) == kLast) return false;
+    const int li = x >> kLog2, lj = y >> kLog2, lk = z >> kLog2;
+    if (li >= n_[0] || lj >= n_[1] || lk >= n_[2]) return false;
+    const std::size_t s = (static_cast<std::size_t>(li) * n_[1] + lj) * n_[2] + lk;
+    const float* d = data_[s];
+    if (!d) {
+      for (int i = 0; i < 2; ++i)
+        for (int j = 0; j < 2; ++j) v[i][j][0] = v[i][j][1] = tile_[s];
+      return true;
+    }
+    const float* o = d + (((x & kLast) << (2 * kLog2)) | ((y & kLast) << kLog2) | (z & kLast));
+    constexpr int kY = kDim, kX = kDim * kDim;
+    v[0][0][0] = o[0], v[0][0][1] = o[1], v[0][1][0] = o[kY], v[0][1][1] = o[kY + 1];
+    v[1][0][0] = o[kX], v[1][0][1] = o[kX + 1], v[1][1][0] = o[kX + kY], v[1][1][1] = o[kX + kY + 1];
     return true;
   }
   std::size_t memory_bytes() const { return data_.size() * (sizeof(const float*) + sizeof(float)); }
@@ -152,6 +174,10 @@ struct SolidField::Probe::Impl {
         for (int k = 0; k < 2; ++k) cell.v[i][j][k] = static_cast<float>(v8[i][j][k]);  // voxels are floats: exact
     return openvdb::tools::BoxSampler::sample(cell, ijk);
   }
+  double sample_through_grid(const Vec3& p) const {
+    const openvdb::Vec3R ijk(p.x() * inv_voxel, p.y() * inv_voxel, p.z() * inv_voxel);
+    return openvdb::tools::BoxSampler::sample(acc, ijk);
+  }
   // One cell's 8 voxels as the sampler reads a tree (it asks only for these).
   struct CellView {
     using ValueType = float;
@@ -199,6 +225,7 @@ SolidField::Probe::~Probe() = default;
 SolidField::Probe::Probe(Probe&&) noexcept = default;
 double SolidField::Probe::phi(const Vec3& p) { return impl_->sample(p); }
 double SolidField::Probe::phi_cell(const Vec3& p) { return impl_->sample_cell(p); }
+double SolidField::Probe::phi_through_grid(const Vec3& p) { return impl_->sample_through_grid(p); }
 Vec3 SolidField::Probe::cell_gradient() const { return impl_->cell_gradient(); }
 Vec3 SolidField::Probe::gradient(const Vec3& p) {
   const double h = impl_->voxel;

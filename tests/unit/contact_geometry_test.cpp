@@ -165,9 +165,10 @@ TEST(SolidField, SampleDensityDoesNotDependOnTheTriangulation) {
 }
 
 // φ and its gradient come from one read of a cell's 8 voxels through the leaf table
-// (solid_field.cpp), which must give the voxels OpenVDB's sampler reads one by one: everywhere
-// in and around a solid, and at the cells that straddle two, four or eight of the grid's
-// 8³-voxel leaves (1 in 8 per axis).
+// (solid_field.cpp), which must give the voxels OpenVDB's sampler reads one by one through
+// OpenVDB's accessor: everywhere in and around a solid, at the cells inside one of the grid's
+// 8³-voxel leaves and at those that straddle two, four or eight of them (1 in 8 per axis).
+// phi() is OpenVDB's sampler on that cell read, so it gives the accessor's value bit for bit.
 TEST(SolidField, OneCellReadGivesWhatTheSamplerReads) {
   const TriMesh m = make_box_mesh(Vec3(0.01, 0.005, 0.02));
   const FieldSettings set;
@@ -197,7 +198,9 @@ TEST(SolidField, OneCellReadGivesWhatTheSamplerReads) {
     const Vec3 cell_g = probe.cell_gradient();
     // OpenVDB's sampler interpolates in float (the grid's value type): 1e-9 m is its rounding
     // on values below the band's width; a voxel read from the wrong place is off by microns
-    ASSERT_NEAR(one_read, probe.phi(p), 1e-9) << p.transpose();
+    const double through_grid = probe.phi_through_grid(p);
+    ASSERT_EQ(probe.phi(p), through_grid) << p.transpose();
+    ASSERT_NEAR(one_read, through_grid, 1e-9) << p.transpose();
     // its gradient from the same cell (the contact walks' way): the interpolant's own derivative,
     // by central differences within the cell (1 µm either side; the sampler's float rounding
     // makes them good to ~1e-3)

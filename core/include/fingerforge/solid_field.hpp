@@ -91,6 +91,10 @@ class SolidField {
     /// Gradient of the interpolated field by central differences one voxel apart (|∇φ| ≈ 1 in
     /// the band; ≈ 0 beyond it, where the caller must fall back on another normal).
     Vec3 gradient(const Vec3& p_B);
+    /// φ as OpenVDB's sampler gives it reading the grid voxel by voxel through OpenVDB's own
+    /// accessor: the reference that phi() and phi_cell(), which read the voxels through the
+    /// leaf table, are checked against (tests); slower.
+    double phi_through_grid(const Vec3& p_B);
 
    private:
     struct Impl;
