@@ -147,7 +147,6 @@ int floor_int(double x) {
 }  // namespace
 
 struct SolidField::Probe::Impl {
-  using ValueType = float;  // for OpenVDB's sampler, which reads voxels through getValue below
   explicit Impl(const SolidField& f)
       : acc(f.grids_->fine->getConstAccessor()), leaves(f.grids_->leaves), inv_voxel(1.0 / f.grids_->voxel), voxel(f.grids_->voxel) {}
   openvdb::FloatGrid::ConstAccessor acc;
