@@ -329,7 +329,7 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
   bool full = !list.valid;
   walk_from_.clear();
   if (!full) {
-    // each walk's motion since, kept only for a walk whose nearest region may have moved too far
+    // each walk's motion since, and whether its nearest region may have moved too far
     moved_.clear();
     bool any = false;
     for (std::size_t w = 0; w < list.X_FS.size(); ++w) {

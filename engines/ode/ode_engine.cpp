@@ -914,6 +914,8 @@ class OdeWorld final : public World {
   //   velocity, the finger motor, a pose set). A part that slips or turns in the fingers is not
   //   still and never sleeps; one creeping below the thresholds (0.02 mm/s, 0.1°/s by default)
   //   is held where it is — at most 0.01 mm and 0.05° over the protocol's 0.5 s hold.
+  // - The whole world while the hand moves at one velocity, every body still relative to it and
+  //   touching nothing that does not move: carried along unsolved (fall_asleep_carried below).
   bool asleep(int id) const { return id >= 0 && static_cast<std::size_t>(id) < asleep_.size() && asleep_[static_cast<std::size_t>(id)]; }
   void wake(int id) {
     if (!asleep(id)) return;
@@ -947,16 +949,10 @@ class OdeWorld final : public World {
     bool all_still = true;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       if (!dynamic(i) || asleep_[i]) continue;
-      const dReal *v = dBodyGetLinearVel(bodies_[i]), *w = dBodyGetAngularVel(bodies_[i]);
-      const bool still = Vec3(v[0], v[1], v[2]).norm() < set_.sleep_speed_m_s && Vec3(w[0], w[1], w[2]).norm() < set_.sleep_spin_rad_s;
-      still_[i] = still ? still_[i] + 1 : 0;
+      still_[i] = still_at(i, Vec3::Zero()) ? still_[i] + 1 : 0;
       if (still_[i] < N) all_still = false;
     }
-    if (desc_.base >= 0) {
-      const dReal *v = dBodyGetLinearVel(bodies_[desc_.base]), *w = dBodyGetAngularVel(bodies_[desc_.base]);
-      for (int a = 0; a < 3; ++a)
-        if (v[a] != 0 || w[a] != 0) all_still = false;
-    }
+    if (desc_.base >= 0 && (linear_velocity(desc_.base) != Vec3::Zero() || hand_turns())) all_still = false;
     if (all_still) {
       world_asleep_ = true;
       return;
@@ -990,16 +986,13 @@ class OdeWorld final : public World {
   void fall_asleep_carried() {
     if (desc_.base < 0) return;
     const Vec3 v_B = linear_velocity(desc_.base);
-    if (v_B == Vec3::Zero() || angular_velocity(desc_.base) != Vec3::Zero()) {
+    if (v_B == Vec3::Zero() || hand_turns()) {
       carried_still_ = 0;
       return;
     }
     bool still = true;
-    for (std::size_t i = 0; i < bodies_.size() && still; ++i) {
-      if (!dynamic(i) || asleep_[i]) continue;
-      const int id = static_cast<int>(i);
-      still = (linear_velocity(id) - v_B).norm() < set_.sleep_speed_m_s && angular_velocity(id).norm() < set_.sleep_spin_rad_s;
-    }
+    for (std::size_t i = 0; i < bodies_.size() && still; ++i)
+      if (dynamic(i) && !asleep_[i]) still = still_at(i, v_B);
     for (std::size_t k = 0; k < points_.size() && still; ++k) still = !touches_still(points_[k]);
     carried_still_ = still ? carried_still_ + 1 : 0;
     if (carried_still_ < static_cast<unsigned>(set_.sleep_steps)) return;
@@ -1013,6 +1006,12 @@ class OdeWorld final : public World {
       dBodySetAngularVel(bodies_[i], 0, 0, 0);
     }
   }
+  // Body i moves slower than the sleep's speed relative to velocity v_W, and turns slower than its spin.
+  bool still_at(std::size_t i, const Vec3& v_W) const {
+    const int id = static_cast<int>(i);
+    return (linear_velocity(id) - v_W).norm() < set_.sleep_speed_m_s && angular_velocity(id).norm() < set_.sleep_spin_rad_s;
+  }
+  bool hand_turns() const { return angular_velocity(desc_.base) != Vec3::Zero(); }
   // A point between a body that moves and one that does not.
   bool touches_still(const ContactPoint& p) const { return moves(p.body_a) != moves(p.body_b); }
   // One step of the world carried asleep, with this step's contacts found (collide): false, and
