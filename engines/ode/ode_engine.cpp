@@ -43,6 +43,8 @@ struct Settings {
   double patch_angle_rad;     // friction per patch of points whose normals lie within this (0: per point)
   bool guess_friction;        // a step's first solve starts from last step's friction (checked: guess_failed)
   bool guess_pressed;         // and a point pressed last step, its friction guessed, is pressed again (the same check)
+  bool guess_passes;          // and Coulomb's further passes start from the pass before (the same check)
+  bool check_guesses;         // every solve a guess found is solved again with every row bounded, and compared (tests)
   int sleep_steps;            // a body still for this many steps sleeps (0: never; docs/engines.md, ODE)
   double sleep_speed_m_s;     // "still": slower than this
   double sleep_spin_rad_s;    // and turning slower than this
@@ -59,6 +61,8 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},
                                          {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction},
                                          {"guess_pressed", "1", 0, 1, 1, &Settings::guess_pressed},
+                                         {"guess_passes", "1", 0, 1, 1, &Settings::guess_passes},
+                                         {"check_guesses", "0", 0, 1, 1, &Settings::check_guesses},
                                          {"sleep_steps", "20", 0, 100000, 1, &Settings::sleep_steps},
                                          {"sleep_speed_mm_s", "0.02", 0, 1000, 1e-3, &Settings::sleep_speed_m_s},
                                          {"sleep_spin_deg_s", "0.1", 0, 1000, 3.14159265358979323846 / 180, &Settings::sleep_spin_rad_s}};
@@ -223,8 +227,8 @@ class OdeWorld final : public World {
   // nearest point of the same pair (ODE's own pyramid for a new point), then, while some contact
   // is off Coulomb's law — friction above μ·N, or slipping with friction below μ·N — the step is
   // taken again from the same state with the bounds set from the normal forces just solved
-  // (at most `coulomb_solves` solves, default 4; a held part needs one, a wedge closing two to
-  // four). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
+  // (at most `coulomb_solves` passes, default 4; a held part needs one, a wedge closing two to
+  // four; a pass is one solve, or more where a guess of its friction was wrong). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
   // wrong for wedges — a trade for speed studies (docs/performance.md), not the default. With
   // `friction_patch_deg` set, friction is carried per patch where a pair's points form one, per
   // point elsewhere (plan_friction).
@@ -244,7 +248,7 @@ class OdeWorld final : public World {
     warm_bounds();
     plan_friction();
     guess_friction();
-    int wrong_guesses = 0;
+    int wrong_guesses = 0;  // in this pass
     for (int pass = 0;; ++pass) {
       for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
       for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
@@ -252,10 +256,15 @@ class OdeWorld final : public World {
       solved_bound_N_ = bound_N_;  // coulomb_holds sets the next solve's
       read_forces();
       dJointGroupEmpty(contact_group_);
-      const bool guessed = pass == 0 && guess_failed(wrong_guesses);
+      const bool guessed = guess_failed(wrong_guesses);
+      if (!guessed && set_.check_guesses) check_guess();
       if (!guessed && (pass + 1 >= set_.coulomb_solves || coulomb_holds())) break;
-      if (guessed) pass = -1;  // the same first solve again, the wrong guesses bounded
-      else clear_guesses();  // Coulomb's passes: bounded, as without the guess
+      if (guessed) {
+        --pass;  // the same pass again, the wrong guesses bounded
+      } else {
+        wrong_guesses = 0;
+        guess_again();  // Coulomb's next pass, guessed from the one just solved
+      }
       restore_state();
       if (desc_.base >= 0) drive_fingers();
     }
@@ -387,7 +396,7 @@ class OdeWorld final : public World {
     if (guess_[i][0] != kBounded || guess_[i][1] != kBounded) {  // only points with a bound and friction of their own
       // guess_friction's: per axis a row without bounds (μ = ∞), no row (its force applied), or
       // a bounded one; dContactMu2 (in ODE 0.16 the same flag as dContactAxisDep) gives each
-      // axis its own rows
+      // axis its own rows (a first axis without friction, μ = 0 < μ2, leaves the second its row)
       ct.surface.mode |= dContactMu2;
       auto limit = [&](int k) { return guess_[i][k] == kFree ? dInfinity : guess_[i][k] == kBounded ? bound_N_[i] : 0.0; };
       ct.surface.mu = limit(0);
@@ -506,6 +515,18 @@ class OdeWorld final : public World {
     return v - v.dot(n_W) * n_W;
   }
   Vec3 slip_velocity(const ContactPoint& p) const { return tangential_velocity(p.body_a, p.body_b, p.p_W, p.n_W); }
+  // Body a's velocity on body b at point p as the solve's rows see it: their lever arms run from
+  // where the bodies' centres of mass were when the step began (saved_), not where the step
+  // left them (slip_velocity's), which differ by a body's turn over the step — micrometres per
+  // second on a part turning in the fingers, as much as a check of a slip's sign must not miss.
+  Vec3 row_velocity(const ContactPoint& p) const {
+    auto at = [&](int id) {
+      if (id < 0 || !bodies_[id]) return Vec3(Vec3::Zero());
+      const SavedBody& s = saved_[static_cast<std::size_t>(id)];
+      return Vec3(linear_velocity(id) + angular_velocity(id).cross(p.p_W - Vec3(s.p[0], s.p[1], s.p[2])));
+    };
+    return at(p.body_a) - at(p.body_b);
+  }
   // The larger of a friction force's components along a box's two axes (d1, n × d1).
   static double friction_box_load(const Vec3& f, const Vec3& d1, const Vec3& n) {
     return std::max(std::abs(f.dot(d1)), std::abs(f.dot(n.cross(d1))));
@@ -739,17 +760,65 @@ class OdeWorld final : public World {
     return !off;
   }
 
+  // `check_guesses` (off by default; for tests): a solve whose guesses all held is taken again
+  // from the same state with every row bounded, the problem the guesses stand for, and the two
+  // must end in the same state — the guess's claim, checked at every solve it makes. They differ
+  // by the rounding of two factorizations (below 1e-12 m/s on the suite's grasps); a difference
+  // beyond kCheckTol_m_s (at a lever of kCheckArm_m for spins) is an error, recorded as a
+  // `failure: simulation` of the grasp. The guessed solve's state is kept.
+  static constexpr double kCheckTol_m_s = 1e-8, kCheckArm_m = 0.1;
+  void check_guess() {
+    bool any = false;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!jointed_[i]) continue;
+      // ODE's pyramid (a new point's friction bounded by μ times its normal force) is no bounded
+      // problem of fixed bounds: its bound is the normal force when its rows enter the solver,
+      // which depends on which rows came before. A solve with such a point is not checked.
+      if (role_[i] == kOwn && bound_N_[i] < 0) return;
+      any |= guess_[i][0] != kBounded || guess_[i][1] != kBounded || pressed_[i];
+    }
+    if (!any) return;
+    std::vector<SavedBody> guessed(bodies_.size());
+    save_state_into(guessed);
+    const auto guess = guess_;
+    const auto pressed = pressed_;
+    restore_state();
+    if (desc_.base >= 0) drive_fingers();
+    clear_guesses();
+    for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
+    for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
+    dWorldStep(world_, desc_.time_step_s);
+    dJointGroupEmpty(contact_group_);
+    double worst = 0;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      if (!bodies_[i]) continue;
+      const dReal *v = dBodyGetLinearVel(bodies_[i]), *w = dBodyGetAngularVel(bodies_[i]);
+      for (int a = 0; a < 3; ++a)
+        worst = std::max({worst, std::abs(v[a] - guessed[i].v[a]), kCheckArm_m * std::abs(w[a] - guessed[i].w[a])});
+    }
+    restore_state_from(guessed);
+    guess_ = guess;
+    pressed_ = pressed;
+    if (worst > kCheckTol_m_s) {
+      char msg[160];
+      std::snprintf(msg, sizeof msg, "ODE: a guessed solve is not its bounded problem's solution (check_guesses): velocities %.3g m/s apart", worst);
+      throw std::runtime_error(msg);
+    }
+
+  }
   // The bodies' state before a step, to take it again.
   struct SavedBody {
     dVector3 p, v, w;
     dQuaternion q;
   };
-  void save_state() {
-    saved_.resize(bodies_.size());
+  void save_state() { save_state_into(saved_); }
+  void restore_state() { restore_state_from(saved_); }
+  void save_state_into(std::vector<SavedBody>& saved) const {
+    saved.resize(bodies_.size());
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       dBodyID b = bodies_[i];
       if (!b) continue;
-      SavedBody& s = saved_[i];
+      SavedBody& s = saved[i];
       const dReal *p = dBodyGetPosition(b), *v = dBodyGetLinearVel(b), *w = dBodyGetAngularVel(b), *q = dBodyGetQuaternion(b);
       for (int a = 0; a < 3; ++a) {
         s.p[a] = p[a];
@@ -759,11 +828,11 @@ class OdeWorld final : public World {
       for (int a = 0; a < 4; ++a) s.q[a] = q[a];
     }
   }
-  void restore_state() {
+  void restore_state_from(const std::vector<SavedBody>& saved) {
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
       dBodyID b = bodies_[i];
       if (!b) continue;
-      const SavedBody& s = saved_[i];
+      const SavedBody& s = saved[i];
       dBodySetPosition(b, s.p[0], s.p[1], s.p[2]);
       dBodySetQuaternion(b, s.q);
       dBodySetLinearVel(b, s.v[0], s.v[1], s.v[2]);
@@ -802,8 +871,9 @@ class OdeWorld final : public World {
   // its bound, and a fixed axis's point not slipping along its friction (friction opposes
   // slip). Where all hold, the solution is the bounded problem's own: that problem's solution is
   // unique (every row has a CFM, so its matrix is positive definite) and this one meets all its
-  // conditions. Otherwise the axes that failed are bounded and the first solve is taken again
-  // (after two wrong guesses, with every axis bounded). Returns whether it must be taken again.
+  // conditions. Otherwise the axes that failed are bounded and the solve is taken again (after
+  // kMaxWrongGuesses wrong guesses in a pass, with every axis bounded). Coulomb's further passes
+  // are guessed the same way from the pass before (guess_again).
   static constexpr signed char kBounded = 0, kFree = 1, kAtPlus = 2, kAtMinus = 3;
   static constexpr double kInside = 0.8, kAtBound = 0.999;  // of last step's bound
   Vec3 axis(std::size_t i, int k) const { return k == 0 ? dir1_[i] : Vec3(points_[i].n_W.cross(dir1_[i])); }
@@ -813,22 +883,40 @@ class OdeWorld final : public World {
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;
       const Remembered& r = last_[match_[i]];
-      if (!(r.bound_N > 0)) continue;
-      for (int k = 0; k < 2; ++k) {
-        const double c = r.f_t_W.dot(axis(i, k));
-        if (std::abs(c) >= kAtBound * r.bound_N)
-          guess_[i][k] = c > 0 ? kAtPlus : kAtMinus;
-        else if (std::abs(c) < kInside * r.bound_N)
-          guess_[i][k] = kFree;
-      }
-      // pressed last step, with both friction axes guessed: pressed again (add_pressed_rows),
-      // checked as the friction is (its normal force not negative). Not with restitution, whose
-      // bounce the contact joint's row carries.
-      pressed_[i] = set_.guess_pressed && desc_.material.restitution <= 0 && r.fn_N > kPressed_N && guess_[i][0] != kBounded &&
-                    guess_[i][1] != kBounded;
+      if (r.bound_N > 0) guess_point(i, r.f_t_W, r.bound_N, r.fn_N);
     }
   }
+  // The same guess for Coulomb's next pass (its bounds just set by coulomb_holds), from the
+  // pass just solved: each point's friction as it came out of it, against the bound it was
+  // solved with. The pass is checked as the first one is (guess_failed), so what it ends with is
+  // its bounded problem's solution, as when every axis was bounded; it costs a first solve's
+  // factorization instead of every friction row taken one at a time (docs/performance.md).
+  void guess_again() {
+    clear_guesses();
+    if (!set_.guess_friction || !set_.guess_passes) return;
+    for (std::size_t i = 0; i < points_.size(); ++i) {
+      if (!jointed_[i] || role_[i] != kOwn || !(bound_N_[i] > 0) || !(solved_bound_N_[i] > 0)) continue;
+      const Vec3 f = contacts_[i].f_a_W, &n = points_[i].n_W;
+      guess_point(i, f - f.dot(n) * n, solved_bound_N_[i], std::max(0.0, raw_fn_[i]));
+    }
+  }
+  // Point i's guess from a friction f_t_W solved with the bound bound_N at a normal force fn_N.
+  void guess_point(std::size_t i, const Vec3& f_t_W, double bound_N, double fn_N) {
+    for (int k = 0; k < 2; ++k) {
+      const double c = f_t_W.dot(axis(i, k));
+      if (std::abs(c) >= kAtBound * bound_N)
+        guess_[i][k] = c > 0 ? kAtPlus : kAtMinus;
+      else if (std::abs(c) < kInside * bound_N)
+        guess_[i][k] = kFree;
+    }
+    // pressed, with both friction axes guessed: pressed again (add_pressed_rows), checked as the
+    // friction is (its normal force not negative). Not with restitution, whose bounce the
+    // contact joint's row carries.
+    pressed_[i] = set_.guess_pressed && desc_.material.restitution <= 0 && fn_N > kPressed_N && guess_[i][0] != kBounded &&
+                  guess_[i][1] != kBounded;
+  }
   static constexpr double kPressed_N = 1e-3;
+  static constexpr int kMaxWrongGuesses = 2;  // a pass's solves with guesses, the last one's failures bounded
   void clear_guesses() {
     guess_.assign(points_.size(), {kBounded, kBounded});
     pressed_.assign(points_.size(), 0);
@@ -848,7 +936,7 @@ class OdeWorld final : public World {
     if (a) dBodyAddForceAtPos(a, f.x(), f.y(), f.z(), p.x(), p.y(), p.z());
     if (b) dBodyAddForceAtPos(b, -f.x(), -f.y(), -f.z(), p.x(), p.y(), p.z());
   }
-  // wrong_guesses: the step's count so far
+  // Whether the pass just solved must be taken again; wrong_guesses: the pass's count so far.
   bool guess_failed(int& wrong_guesses) {
     bool failed = false;
     for (std::size_t i = 0; i < points_.size(); ++i) {
@@ -858,7 +946,7 @@ class OdeWorld final : public World {
         if (g == kBounded) continue;
         const Vec3 d = axis(i, k);
         const bool holds = g == kFree ? std::abs(contacts_[i].f_a_W.dot(d)) <= bound_N_[i]
-                                      : fixed_sign(g) * slip_velocity(points_[i]).dot(d) <= 0;
+                                      : fixed_sign(g) * row_velocity(points_[i]).dot(d) <= 0;
         if (holds) continue;
         guess_[i][k] = kBounded;
         pressed_[i] = 0;
@@ -870,7 +958,7 @@ class OdeWorld final : public World {
         failed = true;
       }
     }
-    if (failed && ++wrong_guesses >= 2) clear_guesses();
+    if (failed && ++wrong_guesses >= kMaxWrongGuesses) clear_guesses();
     return failed;
   }
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),

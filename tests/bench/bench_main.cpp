@@ -453,6 +453,11 @@ int bench_bare(int n) {
   const std::map<std::string, std::string> unpressed{{"guess_pressed", "0"}};
   const GraspSimulator no_pressed = make_sim(*engine, s, object, true, unpressed);
   no_pressed.nominal_record();
+  // without ODE's guess of Coulomb's further passes (guess_passes, on by default: docs/engines.md):
+  // a step solved again for Coulomb's law with every friction axis bounded
+  const std::map<std::string, std::string> passes_bounded{{"guess_passes", "0"}};
+  const GraspSimulator no_pass_guess = make_sim(*engine, s, object, true, passes_bounded);
+  no_pass_guess.nominal_record();
   // without ODE's sleep (sleep_steps 0; on by default: docs/engines.md): every body solved at
   // every step, also the part resting in its fixture during the approach and a hand holding
   // still after the lift
@@ -499,7 +504,8 @@ int bench_bare(int n) {
                         {"  friction per patch", &per_patch},
                         {"  without the friction guess", &no_guess},
                         {"  without the pressed guess", &no_pressed},
-                        {"  without sleep", &no_sleep}};
+                        {"  without sleep", &no_sleep},
+                        {"  without the passes' guess", &no_pass_guess}};
   std::vector<double> bare, bare_sleep, framework;
   long bare_steps = 0, framework_steps = 0;
   double lifted = 0;
@@ -541,10 +547,11 @@ int bench_bare(int n) {
     std::printf("%-34s %8d %10.1f %10.1f %8ld   (mean; same outcome as tracked: %d of %d)\n", v.label, n, median(v.wall),
                 p90(v.wall), v.steps / n, v.same_outcome, n);
   std::printf("ratio (median / median): %.2f   target <= 1.5   (found every step: %.2f; 4 points, one solve: %.2f; "
-              "friction per patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f; without sleep: %.2f)\n",
+              "friction per patch: %.2f; without the friction guess: %.2f; without the pressed guess: %.2f; without sleep: %.2f; "
+              "without the passes' guess: %.2f)\n",
               median(framework) / median(bare), median(variants[0].wall) / median(bare), median(variants[1].wall) / median(bare),
               median(variants[2].wall) / median(bare), median(variants[3].wall) / median(bare), median(variants[4].wall) / median(bare),
-              median(variants[5].wall) / median(bare));
+              median(variants[5].wall) / median(bare), median(variants[6].wall) / median(bare));
   std::printf("against bare ODE with its auto-disable: %.2f   (without sleep against it: %.2f)\n", median(framework) / median(bare_sleep),
               median(variants[5].wall) / median(bare_sleep));
   std::printf("the bare row's problem (fingerforge box pinch / bare box pinch): %.2f   (4 points per pair: %.2f; friction per "

@@ -174,8 +174,7 @@ TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
 // At F = 2 N and μ = 0.4 the friction capacity 2μF = 1.6 N is over three times the weight
 // 0.49 N: held, slipping at most 1 mm, at every tilt. At μ = 0.05 (2μF = 0.2 N < mg) it drops.
 namespace {
-void check_thin_wall(const Engine& engine, const std::map<std::string, std::string>& settings, bool slow) {
-  test::TempDir dir;
+Scenario thin_wall_scenario(const test::TempDir& dir) {
   Scenario s = load_scenario(test::scenario("peg"));
   const TriMesh wall = scad_solid(dir, "wall", "translate([-1,-20,0]) cube([2,40,40]);");
   write_stl(dir / "wall.stl", wall);
@@ -183,6 +182,11 @@ void check_thin_wall(const Engine& engine, const std::map<std::string, std::stri
   s.object.mass_kg = 0.05;
   s.gripper.force_N = 2.0;
   s.material.mu_finger_object = 0.4;
+  return s;
+}
+void check_thin_wall(const Engine& engine, const std::map<std::string, std::string>& settings, bool slow) {
+  test::TempDir dir;
+  Scenario s = thin_wall_scenario(dir);
   FingerPair flat = base_fingers(s);
   auto simulator = [&] { return test::simulator_for(engine, s, flat, settings); };
   std::vector<Vec3> tilts{Vec3::Zero(), Vec3(0, 0, 4 * kDeg), Vec3(0, 0, 8 * kDeg), Vec3(0, 4 * kDeg, 0), Vec3(0, 8 * kDeg, 0)};
@@ -205,6 +209,39 @@ void check_thin_wall(const Engine& engine, const std::map<std::string, std::stri
 
 TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
   check_thin_wall(*engine_, {}, engine_has("compliant-contact"));
+}
+
+// ODE's guesses (`guess_friction`, `guess_pressed`, `guess_passes`, on by default:
+// docs/engines.md) change how a solve is found: a solve whose guesses all held meets every
+// condition of its bounded problem, whose solution is unique. With `check_guesses` the engine
+// takes every such solve again from the same state with every row bounded and records a
+// `failure: simulation` where the two end more than 1e-9 m/s apart. Checked on grasps that take
+// Coulomb's further passes, guessed: the thin wall pinched square, the peg in the 30° V-groove
+// (wedged at μ 0.8, sliding down the flanks at μ 0.4), the cube pinched too weakly to hold it;
+// every solve within 1e-9 m/s (measured 2026-12-24: at most 3e-10). Not everywhere: with the wall's
+// fingers tilted 8° the two solves of some steps end up to 3.7 cm/s apart, with the first
+// solve's guess alone as much (docs/engines.md, "Guessed and bounded solves").
+TEST(OdeGuessCheck, EverySolveAGuessFoundIsItsBoundedProblemsSolution) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const std::map<std::string, std::string> checked{{"check_guesses", "1"}};
+  auto expect_checked = [](const GraspRecord& r) { EXPECT_NE(r.reason_class(), reason::kSimulation) << r.reason; };
+  test::TempDir dir;
+  const Scenario wall = thin_wall_scenario(dir);
+  const GraspSimulator wall_sim = test::simulator_for(*engine, wall, base_fingers(wall), checked);
+  for (const Vec3& w : {Vec3(Vec3::Zero()), Vec3(0, 0, 4 * kDeg), Vec3(0, 0, 8 * kDeg), Vec3(0, 4 * kDeg, 0), Vec3(0, 8 * kDeg, 0)}) {
+    SCOPED_TRACE(w.transpose() / kDeg);
+    expect_checked(wall_sim.run(wall.X_OT_nominal * offset_pose(Vec3::Zero(), w)));
+  }
+  const FingerPair vv = v_groove_fingers(dir);
+  for (double mu : {0.8, 0.4}) {
+    SCOPED_TRACE(mu);
+    Scenario s = load_scenario(test::scenario("peg"));
+    s.material.mu_finger_object = mu;
+    expect_checked(test::simulator_for(*engine, s, vv, checked).run(s.X_OT_nominal));
+  }
+  Scenario weak = load_scenario(test::scenario("cube"));
+  weak.gripper.force_N = 0.25;
+  expect_checked(test::simulator_for(*engine, weak, base_fingers(weak), checked).run(weak.X_OT_nominal));
 }
 
 // A peg lying in a finger's half-cylinder groove of its own radius (a zero-clearance imprint),
