@@ -228,8 +228,8 @@ class OdeWorld final : public World {
   // is off Coulomb's law — friction above μ·N, or slipping with friction below μ·N — the step is
   // taken again from the same state with the bounds set from the normal forces just solved
   // (at most `coulomb_solves` passes, default 4; a held part needs one, a wedge closing two to
-  // four; a pass is one solve, or more where a guess of its friction was wrong). With 1 every contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and
-  // wrong for wedges — a trade for speed studies (docs/performance.md), not the default. With
+  // four; a pass is one solve, or more where a guess of its friction was wrong). With 1 every
+  // contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and wrong for wedges — a trade for speed studies (docs/performance.md), not the default. With
   // `friction_patch_deg` set, friction is carried per patch where a pair's points form one, per
   // point elsewhere (plan_friction).
   void step() override {
@@ -250,9 +250,7 @@ class OdeWorld final : public World {
     guess_friction();
     int wrong_guesses = 0;  // in this pass
     for (int pass = 0;; ++pass) {
-      for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
-      for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
-      dWorldStep(world_, desc_.time_step_s);
+      solve();
       solved_bound_N_ = bound_N_;  // coulomb_holds sets the next solve's
       read_forces();
       dJointGroupEmpty(contact_group_);
@@ -265,11 +263,22 @@ class OdeWorld final : public World {
         wrong_guesses = 0;
         guess_again();  // Coulomb's next pass, guessed from the one just solved
       }
-      restore_state();
-      if (desc_.base >= 0) drive_fingers();
+      back_to_start();
     }
     remember_bounds();
     fall_asleep();
+  }
+  // One solve of the step: this step's points (and patches) as joints, then ODE's step. The
+  // caller reads the forces and empties the contact group.
+  void solve() {
+    for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
+    for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
+    dWorldStep(world_, desc_.time_step_s);
+  }
+  // Back to the state the step began in, its motor commands applied again, for another solve.
+  void back_to_start() {
+    restore_state();
+    if (desc_.base >= 0) drive_fingers();
   }
   BodyState body_state(int id) const override {
     BodyState s;
@@ -762,10 +771,11 @@ class OdeWorld final : public World {
 
   // `check_guesses` (off by default; for tests): a solve whose guesses all held is taken again
   // from the same state with every row bounded, the problem the guesses stand for, and the two
-  // must end in the same state — the guess's claim, checked at every solve it makes. They differ
-  // by the rounding of two factorizations (below 1e-12 m/s on the suite's grasps); a difference
-  // beyond kCheckTol_m_s (at a lever of kCheckArm_m for spins) is an error, recorded as a
-  // `failure: simulation` of the grasp. The guessed solve's state is kept.
+  // must end in the same state — the guess's claim, checked at every solve it makes. On the
+  // physics tests' grasps they end at most 1.05e-9 m/s apart; a difference beyond kCheckTol_m_s
+  // (at a lever of kCheckArm_m for spins) is an error, recorded as a `failure: simulation` of the
+  // grasp. (The bracket IFM pinch, ill-conditioned, exceeds it in 1 % of its solves, up to
+  // 2.7e-7 m/s: docs/engines.md.) The guessed solve's state is kept.
   static constexpr double kCheckTol_m_s = 1e-8, kCheckArm_m = 0.1;
   void check_guess() {
     bool any = false;
@@ -782,12 +792,9 @@ class OdeWorld final : public World {
     save_state_into(guessed);
     const auto guess = guess_;
     const auto pressed = pressed_;
-    restore_state();
-    if (desc_.base >= 0) drive_fingers();
+    back_to_start();
     clear_guesses();
-    for (std::size_t i = 0; i < points_.size(); ++i) add_joint(points_[i], i);
-    for (std::size_t k = 0; k < patches_.size(); ++k) add_patch_joints(k);
-    dWorldStep(world_, desc_.time_step_s);
+    solve();
     dJointGroupEmpty(contact_group_);
     double worst = 0;
     for (std::size_t i = 0; i < bodies_.size(); ++i) {
@@ -804,7 +811,6 @@ class OdeWorld final : public World {
       std::snprintf(msg, sizeof msg, "ODE: a guessed solve is not its bounded problem's solution (check_guesses): velocities %.3g m/s apart", worst);
       throw std::runtime_error(msg);
     }
-
   }
   // The bodies' state before a step, to take it again.
   struct SavedBody {
@@ -840,6 +846,14 @@ class OdeWorld final : public World {
     }
   }
 
+  // A point of the step just solved, for the next one (last_).
+  struct Remembered {
+    int a, b;
+    Vec3 p_A;
+    double fn_N;
+    Vec3 f_t_W;      // its friction on a
+    double bound_N;  // its friction's bound (< 0: ODE's pyramid, or a patch's)
+  };
   // Each point's first friction bound: μ times the normal force of last step's nearest point of
   // the same pair (within kMatch_m, in body a's frame), or ODE's pyramid for a new point.
   static constexpr double kMatch_m = 0.0003;
@@ -882,8 +896,7 @@ class OdeWorld final : public World {
     if (!set_.guess_friction) return;
     for (std::size_t i = 0; i < points_.size(); ++i) {
       if (match_[i] < 0 || role_[i] != kOwn || !(bound_N_[i] > 0)) continue;
-      const Remembered& r = last_[match_[i]];
-      if (r.bound_N > 0) guess_point(i, r.f_t_W, r.bound_N, r.fn_N);
+      guess_point(i, last_[match_[i]]);
     }
   }
   // The same guess for Coulomb's next pass (its bounds just set by coulomb_holds), from the
@@ -894,29 +907,28 @@ class OdeWorld final : public World {
   void guess_again() {
     clear_guesses();
     if (!set_.guess_friction || !set_.guess_passes) return;
-    for (std::size_t i = 0; i < points_.size(); ++i) {
-      if (!jointed_[i] || role_[i] != kOwn || !(bound_N_[i] > 0) || !(solved_bound_N_[i] > 0)) continue;
-      const Vec3 f = contacts_[i].f_a_W, &n = points_[i].n_W;
-      guess_point(i, f - f.dot(n) * n, solved_bound_N_[i], std::max(0.0, raw_fn_[i]));
-    }
+    for (std::size_t i = 0; i < points_.size(); ++i)
+      if (jointed_[i] && role_[i] == kOwn && bound_N_[i] > 0) guess_point(i, remembered(i));
   }
-  // Point i's guess from a friction f_t_W solved with the bound bound_N at a normal force fn_N.
-  void guess_point(std::size_t i, const Vec3& f_t_W, double bound_N, double fn_N) {
+  // Point i's guess from a solve r of it (its friction, the bound it was solved with, its normal
+  // force): none where that solve had no bound of its own (ODE's pyramid, or a patch's).
+  void guess_point(std::size_t i, const Remembered& r) {
+    if (!(r.bound_N > 0)) return;
     for (int k = 0; k < 2; ++k) {
-      const double c = f_t_W.dot(axis(i, k));
-      if (std::abs(c) >= kAtBound * bound_N)
+      const double c = r.f_t_W.dot(axis(i, k));
+      if (std::abs(c) >= kAtBound * r.bound_N)
         guess_[i][k] = c > 0 ? kAtPlus : kAtMinus;
-      else if (std::abs(c) < kInside * bound_N)
+      else if (std::abs(c) < kInside * r.bound_N)
         guess_[i][k] = kFree;
     }
     // pressed, with both friction axes guessed: pressed again (add_pressed_rows), checked as the
     // friction is (its normal force not negative). Not with restitution, whose bounce the
     // contact joint's row carries.
-    pressed_[i] = set_.guess_pressed && desc_.material.restitution <= 0 && fn_N > kPressed_N && guess_[i][0] != kBounded &&
+    pressed_[i] = set_.guess_pressed && desc_.material.restitution <= 0 && r.fn_N > kPressed_N && guess_[i][0] != kBounded &&
                   guess_[i][1] != kBounded;
   }
   static constexpr double kPressed_N = 1e-3;
-  static constexpr int kMaxWrongGuesses = 2;  // a pass's solves with guesses, the last one's failures bounded
+  static constexpr int kMaxWrongGuesses = 2;  // wrong guesses in a pass, after which every axis of it is bounded
   void clear_guesses() {
     guess_.assign(points_.size(), {kBounded, kBounded});
     pressed_.assign(points_.size(), 0);
@@ -964,14 +976,6 @@ class OdeWorld final : public World {
   // A point of this step's manifold in the frame of its body a (the world for the ground plane),
   // at the poses the manifold was found for: where last step's points are matched.
   Vec3 point_in_a(const ContactPoint& p) const { return p.body_a < 0 ? p.p_W : Vec3(X_WB_[p.body_a].inverse() * p.p_W); }
-  // A point of the step just solved, for the next one (last_).
-  struct Remembered {
-    int a, b;
-    Vec3 p_A;
-    double fn_N;
-    Vec3 f_t_W;      // its friction on a
-    double bound_N;  // its friction's bound (< 0: ODE's pyramid, or a patch's)
-  };
   void remember_bounds() {
     last_.clear();
     for (std::size_t i = 0; i < points_.size(); ++i) {

@@ -215,12 +215,12 @@ TEST_P(ContactPhysics, ThinWallIsHeldAtSmallTiltsIffFrictionExceedsWeight) {
 // docs/engines.md) change how a solve is found: a solve whose guesses all held meets every
 // condition of its bounded problem, whose solution is unique. With `check_guesses` the engine
 // takes every such solve again from the same state with every row bounded and records a
-// `failure: simulation` where the two end more than 1e-9 m/s apart. Checked on grasps that take
-// Coulomb's further passes, guessed: the thin wall pinched square, the peg in the 30° V-groove
-// (wedged at μ 0.8, sliding down the flanks at μ 0.4), the cube pinched too weakly to hold it;
-// every solve within 1e-9 m/s (measured 2026-12-24: at most 3e-10). Not everywhere: with the wall's
-// fingers tilted 8° the two solves of some steps end up to 3.7 cm/s apart, with the first
-// solve's guess alone as much (docs/engines.md, "Guessed and bounded solves").
+// `failure: simulation` where the two end more than 1e-8 m/s apart. Checked on grasps that take
+// Coulomb's further passes, guessed: the thin wall pinched by fingers tilted 0°, 4° and 8° about
+// the approach and the jaw axis, the peg in the 30° V-groove (wedged at μ 0.8, sliding down the
+// flanks at μ 0.4), the cube pinched too weakly to hold it. Measured 2026-12-24: at most 1.05e-9
+// m/s; with a fixed axis's slip taken at the poses the step left instead of the rows' lever arms,
+// the tilted wall's solves were up to 3.7 cm/s apart (docs/engines.md, ODE section).
 TEST(OdeGuessCheck, EverySolveAGuessFoundIsItsBoundedProblemsSolution) {
   const auto engine = Registry::global().create<Engine>("ode");
   const std::map<std::string, std::string> checked{{"check_guesses", "1"}};
