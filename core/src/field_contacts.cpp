@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #include "fingerforge/sdk/contact_reduction.hpp"
@@ -67,6 +68,61 @@ struct Motion {
   double rot;  // ‖R − R0‖₂
 };
 
+// One contact point as found, in the frames of its two bodies, for find_tracked.
+struct Tracked {
+  Vec3 s_A, s_B;     // the point, fixed to a and to b
+  Vec3 n_F;          // the normal, fixed to the body whose field it came from (F)
+  bool normal_on_b;  // F = b (a's sample in b's field, or the ground), else F = a
+  double depth_m, area_m2;
+  long long feature;
+};
+// The points of one unit (a body against the ground plane, or a pair) when it was last found.
+struct UnitCache {
+  bool valid = false;
+  bool manifold = false;
+  Pose X_ab = Pose::Identity();  // b's pose in a's frame then (the ground: a's in W)
+  std::vector<Tracked> points;
+};
+// The samples of one body within kMarginVoxels of the other's field when they were listed,
+// and how far outside all the others were, region by region: while a region has moved less
+// than its clearance / kLipschitz relative to the field, none of its unlisted samples can
+// have reached it. A region is a tree node that a walk culled, or a leaf it visited (its
+// unlisted samples), each with the relative pose of the walk that found it: a full walk's,
+// or that of a later walk of only the regions that had moved too far (a large body turning a
+// little moves its far side a lot, and a part pushed across its pocket moves near the pocket
+// first). So a walk visits what may have come near, not the whole body again.
+struct NearList {
+  bool valid = false;
+  std::vector<Pose> X_FS;      // per walk since the last full one: the relative pose then
+  std::vector<double> clear_m;  // per walk: the nearest clearance among its regions (∞: none)
+  struct Region {
+    int node;
+    double clear_m;
+    int walk;
+  };
+  std::vector<Region> regions;
+  struct Listed {
+    int sample;
+    double phi;  // its φ when last probed
+    Vec3 p_F;    // and where it was then in the field's frame
+  };
+  std::vector<Listed> near;   // in sample order (a full walk's order)
+  std::vector<char> listed;   // per sample: in near
+};
+// What a query's first find left of one pair (field_contacts.hpp's cache): every grasp of a
+// scenario begins with the part in its fixture at the same pose, so the pair's first find — a
+// full walk of both near lists, the most expensive find of a grasp (about 1 ms on the bracket
+// in its pocket) — is the same for all of them. Keyed by the exact relative pose; its content is
+// what a find at that pose computes, so a query that takes it gets the same numbers.
+struct FirstFind {
+  bool valid = false;
+  bool manifold = false;
+  Pose X_WA = Pose::Identity(), X_WB = Pose::Identity();  // the key: the pair's world poses
+  std::vector<ContactPoint> points;
+  std::vector<int> sides;  // emitted_side_ of each point
+  NearList near[2];        // a's samples in b's field, b's in a's
+};
+
 class FieldContactModel;
 
 class FieldContactQuery final : public ContactQuery {
@@ -78,53 +134,12 @@ class FieldContactQuery final : public ContactQuery {
   void find_tracked(const std::vector<Pose>& X_WB, bool manifold, double tolerance_m, std::vector<ContactPoint>& out) override;
 
  private:
-  // One contact point as found, in the frames of its two bodies, for find_tracked.
-  struct Tracked {
-    Vec3 s_A, s_B;     // the point, fixed to a and to b
-    Vec3 n_F;          // the normal, fixed to the body whose field it came from (F)
-    bool normal_on_b;  // F = b (a's sample in b's field, or the ground), else F = a
-    double depth_m, area_m2;
-    long long feature;
-  };
-  // The points of one unit (a body against the ground plane, or a pair) when it was last found.
-  struct UnitCache {
-    bool valid = false;
-    bool manifold = false;
-    Pose X_ab = Pose::Identity();  // b's pose in a's frame then (the ground: a's in W)
-    std::vector<Tracked> points;
-  };
   // Whether unit u's bodies a, b (b < 0: the ground) are within tolerance of their relative
   // pose at its last find; if so its tracked points are appended to out.
   bool reuse(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, double tolerance_m,
              std::vector<ContactPoint>& out);
   void remember(UnitCache& u, int a, int b, const std::vector<Pose>& X_WB, bool manifold, const std::vector<ContactPoint>& out,
                 std::size_t first);
-  // The samples of one body within kMarginVoxels of the other's field when they were listed,
-  // and how far outside all the others were, region by region: while a region has moved less
-  // than its clearance / kLipschitz relative to the field, none of its unlisted samples can
-  // have reached it. A region is a tree node that a walk culled, or a leaf it visited (its
-  // unlisted samples), each with the relative pose of the walk that found it: a full walk's,
-  // or that of a later walk of only the regions that had moved too far (a large body turning a
-  // little moves its far side a lot, and a part pushed across its pocket moves near the pocket
-  // first). So a walk visits what may have come near, not the whole body again.
-  struct NearList {
-    bool valid = false;
-    std::vector<Pose> X_FS;      // per walk since the last full one: the relative pose then
-    std::vector<double> clear_m;  // per walk: the nearest clearance among its regions (∞: none)
-    struct Region {
-      int node;
-      double clear_m;
-      int walk;
-    };
-    std::vector<Region> regions;
-    struct Listed {
-      int sample;
-      double phi;  // its φ when last probed
-      Vec3 p_F;    // and where it was then in the field's frame
-    };
-    std::vector<Listed> near;   // in sample order (a full walk's order)
-    std::vector<char> listed;   // per sample: in near
-  };
   static constexpr std::size_t kMaxWalks = 8;  // partial walks before the next full one
   void collect(int s_body, int f_body, int side, const std::vector<Pose>& X_WB, NearList& list);
   void collect_ground(int body, const Pose& X_WB);
@@ -164,14 +179,55 @@ class FieldContactModel final : public ContactModel {
           continue;
         pairs.emplace_back(i, j);
       }
+    first_.resize(pairs.size());
   }
   std::unique_ptr<ContactQuery> make_query() const override { return std::make_unique<FieldContactQuery>(*this); }
+
+  // Pair p's first find at world poses X_WA, X_WB, if a query has found it at exactly those
+  // (FirstFind): its points and sides appended to out and sides, its near lists copied.
+  bool take_first(std::size_t p, const Pose& X_WA, const Pose& X_WB, bool manifold, NearList& near_a, NearList& near_b,
+                  std::vector<ContactPoint>& out, std::vector<int>& sides) const {
+    std::lock_guard<std::mutex> lock(first_mutex_);
+    const FirstFind& f = first_[p];
+    if (!f.valid || f.manifold != manifold || !same_pose(f.X_WA, X_WA) || !same_pose(f.X_WB, X_WB)) return false;
+    out.insert(out.end(), f.points.begin(), f.points.end());
+    sides.insert(sides.end(), f.sides.begin(), f.sides.end());
+    near_a = f.near[0];
+    near_b = f.near[1];
+    ++taken_;
+    return true;
+  }
+  std::size_t first_finds_taken() const {
+    std::lock_guard<std::mutex> lock(first_mutex_);
+    return taken_;
+  }
+  // A query's first find of pair p (points and sides from index `first` on), kept if none is yet.
+  void offer_first(std::size_t p, const Pose& X_WA, const Pose& X_WB, bool manifold, const NearList& near_a, const NearList& near_b,
+                   const std::vector<ContactPoint>& out, const std::vector<int>& sides, std::size_t first) const {
+    std::lock_guard<std::mutex> lock(first_mutex_);
+    FirstFind& f = first_[p];
+    if (f.valid) return;
+    f.valid = true;
+    f.manifold = manifold;
+    f.X_WA = X_WA;
+    f.X_WB = X_WB;
+    f.points.assign(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    f.sides.assign(sides.begin() + static_cast<std::ptrdiff_t>(first), sides.end());
+    f.near[0] = near_a;
+    f.near[1] = near_b;
+  }
 
   std::vector<ContactBody> bodies;
   std::vector<std::pair<int, int>> pairs;
   bool ground_plane;
   double ground_z_m;
   int points_per_pair;
+
+ private:
+  static bool same_pose(const Pose& x, const Pose& y) { return x.matrix() == y.matrix(); }
+  mutable std::mutex first_mutex_;
+  mutable std::vector<FirstFind> first_;  // per pair
+  mutable std::size_t taken_ = 0;         // finds taken from it (first_finds_taken)
 };
 
 FieldContactQuery::FieldContactQuery(const FieldContactModel& m) : model_(m) {
@@ -202,10 +258,15 @@ void FieldContactQuery::find_tracked(const std::vector<Pose>& X_WB, bool manifol
     UnitCache& u = units_[model_.bodies.size() + p];
     if (track && reuse(u, a, b, X_WB, manifold, tolerance_m, out)) continue;
     const std::size_t first = out.size();
-    cand_.clear();
-    collect(a, b, 0, X_WB, near_[2 * p]);
-    collect(b, a, 1, X_WB, near_[2 * p + 1]);
-    emit(a, b, X_WB, manifold, out);
+    NearList &near_a = near_[2 * p], &near_b = near_[2 * p + 1];
+    const bool first_find = !near_a.valid && !near_b.valid;
+    if (!first_find || !model_.take_first(p, X_WB[a], X_WB[b], manifold, near_a, near_b, out, emitted_side_)) {
+      cand_.clear();
+      collect(a, b, 0, X_WB, near_a);
+      collect(b, a, 1, X_WB, near_b);
+      emit(a, b, X_WB, manifold, out);
+      if (first_find) model_.offer_first(p, X_WB[a], X_WB[b], manifold, near_a, near_b, out, emitted_side_, first);
+    }
     if (track) remember(u, a, b, X_WB, manifold, out, first);
   }
 }
@@ -520,6 +581,11 @@ void FieldContactQuery::emit(int a, int b, const std::vector<Pose>& X_WB, bool m
 }
 
 }  // namespace
+
+std::size_t first_finds_taken(const ContactModel& model) {
+  const auto* m = dynamic_cast<const FieldContactModel*>(&model);
+  return m ? m->first_finds_taken() : 0;
+}
 
 std::shared_ptr<const ContactModel> make_field_contact_model(std::vector<ContactBody> bodies, bool ground_plane,
                                                              double ground_z_m, int points_per_pair) {

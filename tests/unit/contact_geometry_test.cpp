@@ -430,3 +430,52 @@ TEST(FieldContacts, TrackedContactsFollowTheBodiesUntilTheyHaveMovedTheTolerance
     }
   }
 }
+
+// A query's first find of a pair whose bodies stand exactly where another query of the same
+// model first found them is taken from the model (every grasp of a scenario starts with its part
+// in the fixture at one pose), and must be what a find computes: the same points, and near
+// lists that keep giving a fresh model's points as the part then moves. At a pose a micrometre
+// off, the find is computed.
+TEST(FieldContacts, AFirstFindTakenFromTheModelIsWhatAFindComputes) {
+  const Pose X0 = make_pose(Vec3(0.001, -0.002, 0.008 - 0.0002), Vec3(0, 0, 0.2));
+  const auto model = slab_and_cylinder(0.008);
+  std::vector<ContactPoint> first;
+  model->make_query()->find({Pose::Identity(), X0}, true, first);
+  ASSERT_FALSE(first.empty());
+  EXPECT_EQ(first_finds_taken(*model), 0u);
+
+  auto taken = model->make_query();
+  std::vector<ContactPoint> again;
+  taken->find({Pose::Identity(), X0}, true, again);
+  EXPECT_EQ(first_finds_taken(*model), 1u);
+  auto expect_same = [](const std::vector<ContactPoint>& a, const std::vector<ContactPoint>& b, int step) {
+    ASSERT_EQ(a.size(), b.size()) << "step " << step;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
+      EXPECT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
+      EXPECT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
+      EXPECT_EQ(a[i].feature, b[i].feature) << "step " << step << " point " << i;
+    }
+  };
+  expect_same(again, first, 0);
+  // then sliding 0.03 mm and turning 0.02° a step: the copied near lists against a model of
+  // its own (whose queries have nothing to take)
+  int touching = 0;
+  for (int step = 1; step <= 100 && !HasFailure(); ++step) {
+    const Pose X = make_pose(X0.translation() + Vec3(0, 3e-5 * step, 0), Vec3(0, 0, 0.2 + 0.02 * std::numbers::pi / 180 * step));
+    std::vector<ContactPoint> a, b;
+    taken->find({Pose::Identity(), X}, true, a);
+    slab_and_cylinder(0.008)->make_query()->find({Pose::Identity(), X}, true, b);
+    expect_same(a, b, step);
+    touching += !a.empty();
+  }
+  EXPECT_EQ(touching, 100);
+
+  // a micrometre off the first pose: computed, not taken
+  const Pose X_off = make_pose(X0.translation() + Vec3(1e-6, 0, -1e-6), Vec3(0, 0, 0.2));
+  std::vector<ContactPoint> off, fresh;
+  model->make_query()->find({Pose::Identity(), X_off}, true, off);
+  EXPECT_EQ(first_finds_taken(*model), 1u);
+  slab_and_cylinder(0.008)->make_query()->find({Pose::Identity(), X_off}, true, fresh);
+  expect_same(off, fresh, -1);
+}

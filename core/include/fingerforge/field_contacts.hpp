@@ -1,6 +1,7 @@
 // The contact model core builds for every world: each body's SolidField, and per step the
 // samples of each body inside another's field (see solid_field.hpp and sdk/contact.hpp).
 #pragma once
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -21,6 +22,13 @@ struct ContactBody {
 /// plane z = ground_z_m when there is one. `points_per_pair` bounds a manifold's points.
 std::shared_ptr<const ContactModel> make_field_contact_model(std::vector<ContactBody> bodies, bool ground_plane,
                                                              double ground_z_m, int points_per_pair);
+
+/// How many of a field contact model's pair finds were taken from its first-find cache: a
+/// query's first find of a pair whose bodies stand exactly where another query of the same
+/// model first found them (every grasp's part in its fixture) copies that find instead of
+/// walking both bodies' samples again; the numbers are the same. For tests; 0 for any other
+/// model.
+std::size_t first_finds_taken(const ContactModel& model);
 
 /// The contact model of a hand-built world (tests, analytic checks): body i gets fields[i]
 /// (null: it touches nothing), its role and whether it moves from desc.bodies[i].
