@@ -55,7 +55,7 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
     std::vector<SettingSpec<Settings>> t{{"erp", "0.2", 0, 1, 1, &Settings::erp},
                                          {"cfm", "1e-10", 0, 1, 1, &Settings::cfm},
                                          {"contact_erp", "0.2", 0, 1, 1, &Settings::contact_erp},
-                                         {"contact_cfm", "1e-6", 0, 1, 1, &Settings::contact_cfm},
+                                         {"contact_cfm", "3e-8", 0, 1, 1, &Settings::contact_cfm},
                                          {"surface_layer_mm", "0.05", 0, 10, 1e-3, &Settings::surface_layer_m},
                                          {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
                                          {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},

@@ -2,7 +2,7 @@
 // ODE alone, with ODE's own box–box collision, no fingerforge code at all. A 30 mm cube of
 // 50 g on a ground plane, two 10 × 10 × 50 mm box fingers on slider joints of a kinematic
 // base, the same step (1 ms, dWorldStep), contact parameters (dContactApprox1, μ 0.4, soft
-// ERP 0.2, CFM 1e-6), motor (50 N, 0.1 m/s) and phases as the framework's defaults
+// ERP 0.2, CFM 3e-8), motor (50 N, 0.1 m/s) and phases as the framework's defaults
 // (scenario.hpp ProtocolSpec) with the framework's timing (grasp.cpp): approach 20 mm and lift
 // 50 mm at 0.1 m/s, each with the base's cosine velocity ramps of 50 ms at both ends (250 and
 // 550 steps); close, the fingers opening during the approach, until both fingers have moved
@@ -95,7 +95,7 @@ struct Pinch {
       c[i].surface.mode = dContactApprox1 | dContactSoftERP | dContactSoftCFM;
       c[i].surface.mu = kMu;
       c[i].surface.soft_erp = 0.2;
-      c[i].surface.soft_cfm = 1e-6;
+      c[i].surface.soft_cfm = 3e-8;
       dJointAttach(dJointCreateContact(p->world, p->contacts, &c[i]), dGeomGetBody(a), dGeomGetBody(b));
     }
   }

@@ -174,16 +174,18 @@ TEST(Distributed, ShortDesignUnderMpiIsByteIdentical) {
 }
 
 // Starts a 3-rank evaluate in the background, waits until its batch runs, does `action` to the
-// process of rank `rank`, and returns how the run ended.
+// process of rank `rank`, and returns how the run ended. The batch must outlast the 2 s wait
+// before the action: 1 000 PFO grasps (100 took 1.2 s on three ranks once a held part sleeps,
+// 2026-12-24, and the run ended before the kill).
 Outcome disturb_rank(const fs::path& out, int rank, const std::string& action, const std::string& extra) {
   const std::string log = out.string() + ".log";
   std::ostringstream s;
-  s << "timeout 180 " << kMpirun << kBin << " evaluate " << scen("bracket") << " --method pfo --grasps 100 --threads 1 " << extra << " -o "
+  s << "timeout 180 " << kMpirun << kBin << " evaluate " << scen("bracket") << " --method pfo --grasps 1000 --threads 1 " << extra << " -o "
     << out.string() << " 2>" << log << " & mp=$!; "
     << "pid=; for k in $(seq 1 600); do "
     << "  for p in $(pgrep -f \"" << out.string() << "\"); do "
     << "    tr \"\\0\" \"\\n\" </proc/$p/environ 2>/dev/null | grep -qx OMPI_COMM_WORLD_RANK=" << rank << " && pid=$p; done; "
-    << "  [ -n \"$pid\" ] && grep -q \"100 grasps\" " << log << " && break; sleep 0.1; done; "
+    << "  [ -n \"$pid\" ] && grep -q \"1000 grasps\" " << log << " && break; sleep 0.1; done; "
     << "sleep 2; kill " << action << " $pid; wait $mp; rc=$?; kill -9 $pid 2>/dev/null; cat " << log << " >&2; exit $rc";
   return sh(s.str());
 }

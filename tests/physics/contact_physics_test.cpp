@@ -9,6 +9,7 @@
 #include <map>
 #include <numbers>
 
+#include "fingerforge/finger_design.hpp"
 #include "fingerforge/field_contacts.hpp"
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/meshes.hpp"
@@ -407,4 +408,53 @@ TEST(OdeFrictionPatches, TheAnalyticContactCasesHoldWithFrictionPerPatch) {
     SCOPED_TRACE("thin wall");
     check_thin_wall(*engine, patches, false);
   }
+}
+
+// A part held with friction to spare stays where the fingers hold it: while the hand holds
+// still, it neither slips in the fingers nor do the fingers sink into it — a contact's
+// penetration follows from its stiffness once, it does not grow. Over the 0.5 s hold the part
+// moves less than 1 µm and 0.001° relative to the left finger, and the gap between the fingers
+// changes by less than 1 µm. (Relative to the fingers, not the hand: Bullet's slider joints give
+// back a few micrometres of the lift's sag during the hold, carrying the fingers and the part
+// with them; that is the joints', not the contacts'.)
+namespace {
+void expect_still_in_the_hold(const GraspSimulator& sim, const Pose& X_OT) {
+  std::vector<std::vector<Pose>> hold;
+  const GraspRecord r = sim.run(X_OT, [&](const TrajectoryFrame& f) {
+    if (f.phase == "hold") hold.push_back(f.X_WB);
+  });
+  ASSERT_TRUE(r.held()) << r.reason;
+  ASSERT_GE(hold.size(), 40u);  // frames every 10 steps over 0.5 s
+  // body ids: fixture 0, object 1, gripper base 2, fingers 3 and 4 (grasp.cpp)
+  auto relative = [](const std::vector<Pose>& X, int from, int id) { return Pose(X[from].inverse() * X[id]); };
+  const Pose X_FO0 = relative(hold.front(), 3, 1), X_FO1 = relative(hold.back(), 3, 1);
+  EXPECT_LT((X_FO1.translation() - X_FO0.translation()).norm() * 1e6, 1.0) << "µm";
+  EXPECT_LT(Eigen::AngleAxisd(Mat3(X_FO0.linear().transpose() * X_FO1.linear())).angle() / kDeg, 0.001) << "°";
+  const double gap0_m = relative(hold.front(), 3, 4).translation().norm(), gap1_m = relative(hold.back(), 3, 4).translation().norm();
+  EXPECT_LT(std::abs(gap1_m - gap0_m) * 1e6, 1.0) << "µm";
+}
+}  // namespace
+
+// The cube (30 mm, 50 g) pinched at 50 N between flat blocks with μ 0.4: a friction capacity of
+// 40 N against its 0.49 N weight.
+TEST_P(ContactPhysics, AHeldPartDoesNotCreepInTheFingers) {
+  const Scenario s = load_scenario(test::scenario("cube"));
+  ASSERT_DOUBLE_EQ(s.gripper.force_N, 50.0);
+  expect_still_in_the_hold(test::simulator_for(*engine_, s, base_fingers(s), {}), s.X_OT_nominal);
+}
+
+// The same for the grasp fingerforge designs: the bracket (50 g) in its own imprint fingers (IFM
+// at the start values) pinched at 50 N at the nominal pose, 16 conformal points. On ODE:
+// measured 2026-12-24 with its contact CFM at 1e-6, the default until then, the bracket turned
+// 0.038° and moved 8.4 µm in the fingers over the hold, the gap closing by 1.6 µm (through lift
+// and hold it turned at 0.12°/s, so it never slept), and this test failed; at 3e-8 it is still.
+// (Bullet's sequential-impulse solver lets the same grasp creep 5.8 µm and 0.016° over the hold
+// at its defaults — docs/engines.md, Bullet — which is not fixed; this test is ODE's.)
+TEST(OdeHeldPart, TheBracketInItsImprintDoesNotCreepInTheFingers) {
+  const auto engine = Registry::global().create<Engine>("ode");
+  const Scenario s = load_scenario(test::scenario("bracket"));
+  ASSERT_DOUBLE_EQ(s.gripper.force_N, 50.0);
+  const FingerMethod ifm = load_finger_method(Registry::global(), s, "ifm");
+  const GeneratedFingers g = generate_fingers(ifm, s, load_solid(s.object.mesh, "object"), {});
+  expect_still_in_the_hold(test::simulator_for(*engine, s, g.pair, {}), s.X_OT_nominal);
 }
