@@ -112,8 +112,9 @@ struct NearList {
 // What a query's first find left of one pair (field_contacts.hpp's cache): every grasp of a
 // scenario begins with the part in its fixture at the same pose, so the pair's first find — a
 // full walk of both near lists, the most expensive find of a grasp (about 1 ms on the bracket
-// in its pocket) — is the same for all of them. Keyed by the exact relative pose; its content is
-// what a find at that pose computes, so a query that takes it gets the same numbers.
+// in its pocket) — is the same for all of them. Keyed by the two bodies' exact world poses (the
+// points are in W); its content is what a find at those poses computes, so a query that takes it
+// gets the same numbers.
 struct FirstFind {
   bool valid = false;
   bool manifold = false;

@@ -229,8 +229,9 @@ class OdeWorld final : public World {
   // taken again from the same state with the bounds set from the normal forces just solved
   // (at most `coulomb_solves` passes, default 4; a held part needs one, a wedge closing two to
   // four; a pass is one solve, or more where a guess of its friction was wrong). With 1 every
-  // contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and wrong for wedges — a trade for speed studies (docs/performance.md), not the default. With
-  // `friction_patch_deg` set, friction is carried per patch where a pair's points form one, per
+  // contact keeps ODE's pyramid or last step's bound, unchecked: cheaper, and wrong for wedges —
+  // a trade for speed studies (docs/performance.md), not the default. With `friction_patch_deg`
+  // set, friction is carried per patch where a pair's points form one, per
   // point elsewhere (plan_friction).
   void step() override {
     if (world_asleep_) return;  // nothing moves: the last step's contacts and forces stand (sleep)

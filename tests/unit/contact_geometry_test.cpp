@@ -318,17 +318,22 @@ std::shared_ptr<const ContactModel> slab_and_cylinder(double r) {
                            {slab_field(), cached_solid_field(make_cylinder_mesh(r, 0.02, 72, make_pose(Vec3::Zero(), Vec3(0, std::numbers::pi / 2, 0))),
                                                              FieldSettings{})});
 }
+// Two finds' points, to the bit: position, normal, depth and the sample each came from.
+void expect_same_points(const std::vector<ContactPoint>& a, const std::vector<ContactPoint>& b, int step) {
+  ASSERT_EQ(a.size(), b.size()) << "step " << step;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
+    EXPECT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
+    EXPECT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
+    EXPECT_EQ(a[i].feature, b[i].feature) << "step " << step << " point " << i;
+  }
+}
 // A reused query's contacts at X_WB against a fresh query's, to the bit; returns whether any.
 bool same_as_a_fresh_query(const ContactModel& model, ContactQuery& reused, const std::vector<Pose>& X_WB, int step) {
   std::vector<ContactPoint> a, b;
   reused.find(X_WB, false, a);
   model.make_query()->find(X_WB, false, b);
-  EXPECT_EQ(a.size(), b.size()) << "step " << step;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
-    EXPECT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
-    EXPECT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
-    EXPECT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
-  }
+  expect_same_points(a, b, step);
   return !a.empty();
 }
 }  // namespace
@@ -422,12 +427,7 @@ TEST(FieldContacts, TrackedContactsFollowTheBodiesUntilTheyHaveMovedTheTolerance
     std::vector<ContactPoint> refreshed;
     q->find_tracked({Pose::Identity(), X2}, true, tol, refreshed);
     model->make_query()->find({Pose::Identity(), X2}, true, fresh);
-    ASSERT_EQ(refreshed.size(), fresh.size());
-    for (std::size_t i = 0; i < fresh.size(); ++i) {
-      EXPECT_EQ(refreshed[i].p_W, fresh[i].p_W) << i;
-      EXPECT_EQ(refreshed[i].n_W, fresh[i].n_W) << i;
-      EXPECT_EQ(refreshed[i].depth_m, fresh[i].depth_m) << i;
-    }
+    expect_same_points(refreshed, fresh, 2);
   }
 }
 
@@ -448,16 +448,7 @@ TEST(FieldContacts, AFirstFindTakenFromTheModelIsWhatAFindComputes) {
   std::vector<ContactPoint> again;
   taken->find({Pose::Identity(), X0}, true, again);
   EXPECT_EQ(first_finds_taken(*model), 1u);
-  auto expect_same = [](const std::vector<ContactPoint>& a, const std::vector<ContactPoint>& b, int step) {
-    ASSERT_EQ(a.size(), b.size()) << "step " << step;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      EXPECT_EQ(a[i].p_W, b[i].p_W) << "step " << step << " point " << i;
-      EXPECT_EQ(a[i].n_W, b[i].n_W) << "step " << step << " point " << i;
-      EXPECT_EQ(a[i].depth_m, b[i].depth_m) << "step " << step << " point " << i;
-      EXPECT_EQ(a[i].feature, b[i].feature) << "step " << step << " point " << i;
-    }
-  };
-  expect_same(again, first, 0);
+  expect_same_points(again, first, 0);
   // then sliding 0.03 mm and turning 0.02° a step: the copied near lists against a model of
   // its own (whose queries have nothing to take)
   int touching = 0;
@@ -466,7 +457,7 @@ TEST(FieldContacts, AFirstFindTakenFromTheModelIsWhatAFindComputes) {
     std::vector<ContactPoint> a, b;
     taken->find({Pose::Identity(), X}, true, a);
     slab_and_cylinder(0.008)->make_query()->find({Pose::Identity(), X}, true, b);
-    expect_same(a, b, step);
+    expect_same_points(a, b, step);
     touching += !a.empty();
   }
   EXPECT_EQ(touching, 100);
@@ -477,5 +468,5 @@ TEST(FieldContacts, AFirstFindTakenFromTheModelIsWhatAFindComputes) {
   model->make_query()->find({Pose::Identity(), X_off}, true, off);
   EXPECT_EQ(first_finds_taken(*model), 1u);
   slab_and_cylinder(0.008)->make_query()->find({Pose::Identity(), X_off}, true, fresh);
-  expect_same(off, fresh, -1);
+  expect_same_points(off, fresh, -1);
 }
