@@ -62,7 +62,9 @@ case "$job" in
     # alignment/, replays/, report/). A killed run continues with: build/fingerforge design --resume results/bracket-ifm
     build/fingerforge validate scenarios/bracket/scenario.yaml
     # It ends by printing the path of the HTML report (results/bracket-ifm/report/index.html).
-    build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --budget 30 --grasps 50 \
+    # --objective aligned: the search keeps the design that aligns the most grasps (Q breaks ties);
+    # the scenario's own objective is the paper's Q, for the reproduction (docs/quality.md).
+    build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --objective aligned --budget 30 --grasps 50 \
       --align-every 4 -o results/bracket-ifm
     ;;
   test)

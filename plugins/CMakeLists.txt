@@ -9,7 +9,7 @@ ff_plugin_objects(ff-pfo-render fingers/pfo-openscad/pfo_render.cpp)
 ff_plugin_objects(ff-imprint fingers/ifm-imprint/imprint.cpp fingers/ifm-imprint/height_field_solid.cpp)
 
 ff_add_plugin(ff-fingers-pfo-openscad fingers/pfo-openscad/pfo_openscad.cpp $<TARGET_OBJECTS:ff-pfo-render>)
-ff_add_plugin(ff-fingers-ifm-imprint fingers/ifm-imprint/ifm_imprint.cpp $<TARGET_OBJECTS:ff-imprint>)
+ff_add_plugin(ff-fingers-ifm-imprint fingers/ifm-imprint/ifm_imprint.cpp fingers/ifm-imprint/base_size.cpp $<TARGET_OBJECTS:ff-imprint>)
 ff_add_plugin(ff-fingers-pfo-ifm fingers/pfo-ifm/pfo_ifm.cpp $<TARGET_OBJECTS:ff-pfo-render> $<TARGET_OBJECTS:ff-imprint>)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 ff_add_plugin(ff-optimizer-nlopt optimizers/nlopt/nlopt_optimizer.cpp)

@@ -25,6 +25,9 @@ namespace {
 struct DesignOptions {
   SessionOptions session;
   std::string optimizer, algorithm, out, resume;
+  std::string objective;           ///< over the scenario's quality.objective ("" keeps it)
+  double initial_step = 0;         ///< over the scenario's optimizer.initial_step (0 keeps it)
+  std::vector<std::string> fixed;  ///< parameters held at their start values
   int budget = -1, grasps = -1, align_every = 1;
   double max_time_s = 0;
   bool no_align = false;
@@ -45,7 +48,10 @@ nlohmann::json options_json(const DesignOptions& o) {
           {"grasps", o.grasps},
           {"max_time_s", o.max_time_s},
           {"align_every", o.align_every},
-          {"no_align", o.no_align}};
+          {"no_align", o.no_align},
+          {"objective", o.objective},
+          {"initial_step", o.initial_step},
+          {"fix", o.fixed}};
 }
 
 DesignOptions options_from(const nlohmann::json& j, const DesignOptions& cli) {
@@ -65,22 +71,37 @@ DesignOptions options_from(const nlohmann::json& j, const DesignOptions& cli) {
   o.max_time_s = j.at("max_time_s").get<double>();
   o.align_every = j.at("align_every").get<int>();
   o.no_align = j.at("no_align").get<bool>();
+  o.objective = j.value("objective", std::string());  // absent in runs before it existed
+  o.initial_step = j.value("initial_step", 0.0);
+  o.fixed = j.value("fix", std::vector<std::string>());
   o.out = cli.resume;
   return o;
 }
 
-std::string convergence_svg(const std::vector<JournalEntry>& journal, const std::string& title) {
-  Panel p{"Q per evaluation", "evaluation", "Q", 0, 1, {{"Q of the design", "#8aa0c8", {}, {}}, {"best so far", "#1f4e9c", {}, {}}}};
+std::string convergence_svg(const std::vector<JournalEntry>& journal, const std::string& title, const std::string& objective) {
+  // the score the search followed: Q, or the aligned-led score
+  const std::string what = objective == "paper" ? "Q" : "score (" + objective + ")";
+  Panel p{what + " per evaluation", "evaluation", what, 0, 1, {{what + " of the design", "#8aa0c8", {}, {}}, {"best so far", "#1f4e9c", {}, {}}}};
   double best = 0, ymax = 0.1;
   for (const JournalEntry& e : journal) {
-    best = std::max(best, e.Q);
-    ymax = std::max(ymax, e.Q);
+    best = std::max(best, e.score);
+    ymax = std::max(ymax, e.score);
     for (auto& s : p.series) s.x.push_back(e.k);
-    p.series[0].y.push_back(e.Q);
+    p.series[0].y.push_back(e.score);
     p.series[1].y.push_back(best);
   }
   p.y_max = std::min(1.0, std::ceil(ymax * 11) / 10);
   return svg_plot(title, {p}, 1);
+}
+
+// --fix NAME: the parameter is held at its start value (e.g. a base size, for the paper's fingers).
+std::vector<ParamSpec> fix_parameters(std::vector<ParamSpec> specs, const std::vector<std::string>& names) {
+  for (const std::string& n : names) {
+    auto it = std::find_if(specs.begin(), specs.end(), [&](const ParamSpec& p) { return p.name == n; });
+    if (it == specs.end()) throw InputError("--fix " + n + ": not a parameter of this method; known: " + parameter_names(specs));
+    it->fixed = true;
+  }
+  return specs;
 }
 
 int run(DesignOptions o) {
@@ -96,6 +117,7 @@ int run(DesignOptions o) {
   Session session(o.session);
   Scenario& s = session.scenario;
   if (o.grasps > 0) s.quality.evaluation.grasps = o.grasps;
+  if (!o.objective.empty()) s.quality.objective = o.objective;
   if (!session.choice.method) throw InputError("design needs a finger method (--method pfo|ifm), not fixed fingers");
   const FingerMethod& method = *session.choice.method;
   const std::string optimizer_name = o.optimizer.empty() ? s.optimizer.name : o.optimizer;
@@ -104,21 +126,25 @@ int run(DesignOptions o) {
   settings.budget = o.budget > 0 ? o.budget : s.optimizer.budget;
   settings.max_time_s = o.max_time_s > 0 ? o.max_time_s : s.optimizer.wall_time_s;
   settings.x_tolerance = s.optimizer.tolerance;
+  settings.initial_step = o.initial_step > 0 ? o.initial_step : s.optimizer.initial_step;
   settings.seed = session.seed;
   settings.threads = session.threads;
   const auto optimizer = Registry::global().create<Optimizer>(optimizer_name);
   {
     const auto algs = optimizer->algorithms();
-    if (std::find(algs.begin(), algs.end(), settings.algorithm) == algs.end()) {
-      std::string known;
-      for (const auto& a : algs) known += " " + a;
-      throw InputError("--algorithm '" + settings.algorithm + "': the " + optimizer_name + " optimizer offers:" + known);
-    }
+    const std::vector<std::string> phases = strategy_phases(settings.algorithm);
+    for (const std::string& phase : phases)
+      if (phases.size() > 2 || std::find(algs.begin(), algs.end(), phase) == algs.end()) {
+        std::string known;
+        for (const auto& a : algs) known += " " + a;
+        throw InputError("--algorithm '" + settings.algorithm + "': the " + optimizer_name + " optimizer offers:" + known +
+                         " (or two of them joined by '+', e.g. direct-l+nelder-mead)");
+      }
   }
   std::filesystem::create_directories(dir);
   if (!resume) write_file_atomic(dir / "run.json", options_json(o).dump(2) + "\n");
   Journal journal(dir / "journal.jsonl", resume);
-  const DesignSpace space(method.params);
+  const DesignSpace space(fix_parameters(method.params, o.fixed));
   const EvaluationSets sets = evaluation_sets(s, session.seed);
   const DesignEvaluator evaluate =
       make_evaluator(s, session.object, method, *session.engine, session.engine_settings, sets, session.threads);
@@ -136,9 +162,15 @@ int run(DesignOptions o) {
                                       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                                       const double eta = fresh > 0 ? el / fresh * (settings.budget - journal.entries().size()) : 0;
                                       char b[300];
-                                      std::snprintf(b, sizeof b, "evaluation %d of %d%s: Q %.4f%s, best %.4f, ETA %.0f s", e.k + 1,
-                                                    settings.budget, replayed ? " (from the journal)" : "", e.Q,
-                                                    e.refused.empty() ? "" : " (refused)", best.Q, std::max(0.0, eta));
+                                      if (s.quality.objective == "paper")
+                                        std::snprintf(b, sizeof b, "evaluation %d of %d%s: Q %.4f%s, best %.4f, ETA %.0f s", e.k + 1,
+                                                      settings.budget, replayed ? " (from the journal)" : "", e.Q,
+                                                      e.refused.empty() ? "" : " (refused)", best.Q, std::max(0.0, eta));
+                                      else
+                                        std::snprintf(b, sizeof b, "evaluation %d of %d%s: %s %.4f (Q %.4f)%s, best %.4f, ETA %.0f s",
+                                                      e.k + 1, settings.budget, replayed ? " (from the journal)" : "",
+                                                      s.quality.objective.c_str(), e.score, e.Q, e.refused.empty() ? "" : " (refused)",
+                                                      best.score, std::max(0.0, eta));
                                       log(b);
                                     });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -169,9 +201,12 @@ int run(DesignOptions o) {
                         {"best_parameters", r.best.params},
                         {"best_evaluation", r.best.k},
                         {"q_best", r.best.Q},
+                        {"objective", s.quality.objective},
+                        {"score_start", r.start.score},
+                        {"score_best", r.best.score},
                         {"quality", quality_json(ev.quality, s)},
                         {"fingers", fingers["fingers"]}};
-  write_file_atomic(dir / "convergence.svg", convergence_svg(journal.entries(), s.name + ": " + method.plugin + " " + settings.algorithm));
+  write_file_atomic(dir / "convergence.svg", convergence_svg(journal.entries(), s.name + ": " + method.plugin + " " + settings.algorithm, s.quality.objective));
   if (!o.no_align) {
     const AlignmentRun a = alignment_experiment(session, "", o.align_every, dir / "alignment", dir / "replays");
     design["alignment"] = {{"every", o.align_every},
@@ -195,6 +230,8 @@ int run(DesignOptions o) {
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), true);
   std::printf("%s, %s on %s: Q %.4f -> %.4f after %d evaluations (%s), %.0f s\n", s.name.c_str(), method.plugin.c_str(),
               session.engine_name.c_str(), r.start.Q, r.best.Q, r.evaluations, r.stop_reason.c_str(), wall_s);
+  if (s.quality.objective != "paper")
+    std::printf("  objective %s: %.4f -> %.4f\n", s.quality.objective.c_str(), r.start.score, r.best.score);
   for (const auto& [k, v] : r.best.params) std::printf("  %-14s %10.4g  (start %.4g)\n", k.c_str(), v, r.start.params.at(k));
   print_quality(ev.quality);
   std::printf("written: %s/{left.stl,right.stl,fingers.json,design.json,journal.jsonl,convergence.svg%s,replays/}\n", dir.c_str(),
@@ -223,6 +260,14 @@ Command add_design_command(CLI::App& app) {
   sub->add_option("--align-every", o->align_every, "Alignment experiment of the best design on every K-th sweep sample")
       ->check(CLI::PositiveNumber);
   sub->add_flag("--no-align", o->no_align, "Skip the alignment experiment of the best design");
+  sub->add_option("--objective", o->objective,
+                  "What the search maximizes: paper (Q) or aligned (the aligned share first, Q breaking ties); default: the "
+                  "scenario's quality.objective")
+      ->check(CLI::IsMember({"paper", "aligned"}));
+  sub->add_option("--initial-step", o->initial_step,
+                  "First simplex / trust-region size in the unit box (default: the scenario's optimizer.initial_step, 0.1)")
+      ->check(CLI::Range(0.001, 1.0));
+  sub->add_option("--fix", o->fixed, "Hold this parameter at its start value (repeatable), e.g. --fix width_right");
   sub->add_option("-o,--output", o->out, "Folder for the results");
   sub->add_option("--resume", o->resume, "Continue the run in this folder (after a kill), with its own options");
   return {sub, [o] {

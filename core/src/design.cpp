@@ -45,7 +45,7 @@ ParamValues DesignSpace::from_unit(const std::vector<double>& x) const {
 namespace {
 
 nlohmann::json entry_json(const JournalEntry& e) {
-  return {{"k", e.k},          {"x", e.x},           {"params", e.params}, {"Q", e.Q},
+  return {{"k", e.k},          {"x", e.x},           {"params", e.params}, {"Q", e.Q}, {"score", std::isnan(e.score) ? e.Q : e.score},
           {"indices", e.indices}, {"counts", e.counts}, {"refused", e.refused}, {"wall_s", e.wall_s}};
 }
 
@@ -55,6 +55,8 @@ JournalEntry entry_from(const nlohmann::json& j) {
   e.x = j.at("x").get<std::vector<double>>();
   e.params = j.at("params").get<ParamValues>();
   e.Q = j.at("Q").get<double>();
+  // journals written before quality.objective scored by Q
+  e.score = j.contains("score") && j["score"].is_number() ? j["score"].get<double>() : e.Q;
   e.indices = j.at("indices").get<std::map<std::string, double>>();
   e.counts = j.at("counts").get<std::map<std::string, int>>();
   e.refused = j.at("refused").get<std::string>();
@@ -140,10 +142,11 @@ DesignEvaluator make_evaluator(const Scenario& s, const TriMesh& object, const F
       const GraspSimulator sim(engine, model, engine_settings);
       const Evaluation ev = evaluate_design(sim, sets, threads);
       e.Q = ev.quality.Q;
+      e.score = ev.quality.score;
       e.indices = ev.quality.index;
       e.counts = ev.quality.evaluation.by_reason;
     } catch (const InvalidDesign& err) {
-      e.Q = 0;
+      e.Q = e.score = 0;
       e.refused = err.what();
     }
     e.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -151,11 +154,25 @@ DesignEvaluator make_evaluator(const Scenario& s, const TriMesh& object, const F
   };
 }
 
+std::vector<std::string> strategy_phases(const std::string& algorithm) {
+  std::vector<std::string> phases;
+  for (std::size_t a = 0; a <= algorithm.size();) {
+    const std::size_t b = std::min(algorithm.find('+', a), algorithm.size());
+    phases.push_back(algorithm.substr(a, b - a));
+    a = b + 1;
+  }
+  return phases;
+}
+
 DesignResult run_design(const DesignSpace& space, const ParamValues& start, const Optimizer& optimizer,
                         const DesignSettings& settings, const DesignEvaluator& evaluate, Journal& journal,
                         const std::function<void(const JournalEntry&, const JournalEntry&, bool)>& progress) {
   struct BudgetSpent {};
+  struct PhaseSpent {};
   struct TimeSpent {};
+  const std::vector<std::string> phases = strategy_phases(settings.algorithm);
+  if (phases.size() > 2) throw InputError("algorithm '" + settings.algorithm + "': at most two phases (a+b)");
+  int phase_end = settings.budget;  // journal entries at which the running phase stops
   const auto t_start = std::chrono::steady_clock::now();
   DesignResult r;
   std::optional<JournalEntry> best;
@@ -164,7 +181,8 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
   auto objective = [&](const std::vector<double>& x) {
     JournalEntry e;
     bool replayed = false;
-    if (const JournalEntry* known = journal.find(x)) {
+    // (an entry a later phase journaled is not this phase's: the phase ends where it ended)
+    if (const JournalEntry* known = journal.find(x); known && known->k < phase_end) {
       // journaled by a run that was stopped, or proposed again by the optimizer in this run
       e = *known;
       if (known->k < initial && !replayed_k[static_cast<std::size_t>(known->k)]) {
@@ -174,18 +192,20 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
       }
     } else {
       if (static_cast<int>(journal.entries().size()) >= settings.budget) throw BudgetSpent{};
+      if (static_cast<int>(journal.entries().size()) >= phase_end) throw PhaseSpent{};
       // The wall-time limit is checked here, not inside the optimizer, and through agreed():
       // processes that run one design together (MPI ranks) must stop at the same evaluation.
       const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
       if (settings.max_time_s > 0 && agreed(elapsed_s > settings.max_time_s)) throw TimeSpent{};
       e = evaluate(space.from_unit(x));
+      if (std::isnan(e.score)) e.score = e.Q;
       e.k = static_cast<int>(journal.entries().size());
       e.x = x;
       journal.append(e);
     }
-    if (!best || e.Q > best->Q) best = e;
+    if (!best || e.score > best->score) best = e;
     if (progress) progress(e, *best, replayed);
-    return e.Q;
+    return e.score;
   };
   const std::vector<double> x0 = space.to_unit(start);
   objective(x0);  // the start is always entry 0
@@ -193,19 +213,31 @@ DesignResult run_design(const DesignSpace& space, const ParamValues& start, cons
   OptimizerProblem p;
   p.x0 = x0;
   p.objective = objective;
-  p.algorithm = settings.algorithm;
   // Repeated points cost nothing but count for the optimizer: allow for them; the journal's
   // budget is what stops the run.
   p.max_evaluations = 4 * settings.budget + 10;
   p.max_time_s = 0;  // see TimeSpent above
   p.x_tolerance = settings.x_tolerance;
+  p.initial_step = settings.initial_step;
   p.seed = settings.seed;
-  try {
-    r.stop_reason = optimizer.maximize(p).stop_reason;
-  } catch (const BudgetSpent&) {
-    r.stop_reason = "budget of evaluations reached";
-  } catch (const TimeSpent&) {
-    r.stop_reason = "wall-time limit reached";
+  for (std::size_t i = 0; i < phases.size(); ++i) {
+    p.algorithm = phases[i];
+    const bool last = i + 1 == phases.size();
+    phase_end = last ? settings.budget : settings.budget / 2;
+    // A later phase starts from the best design so far. On resume the phases replay the same
+    // points from the journal, so they end where they ended and the next starts at the same best.
+    if (i > 0) p.x0 = best->x;
+    try {
+      r.stop_reason = optimizer.maximize(p).stop_reason;
+    } catch (const PhaseSpent&) {
+      r.stop_reason = "budget of evaluations reached";
+    } catch (const BudgetSpent&) {
+      r.stop_reason = "budget of evaluations reached";
+      break;
+    } catch (const TimeSpent&) {
+      r.stop_reason = "wall-time limit reached";
+      break;
+    }
   }
   r.best = *best;
   r.evaluations = static_cast<int>(journal.entries().size());

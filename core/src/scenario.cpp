@@ -305,6 +305,7 @@ void read_quality(Fields& f, Scenario& s, const std::filesystem::path&) {
   } else {
     f.node("weights", false);
   }
+  s.quality.objective = f.choice("objective", {"paper", "aligned"}, "paper");
   if (f.has("evaluation")) s.quality.evaluation = read_perturbation(f.map("evaluation"), s.quality.evaluation);
   else f.node("evaluation", false);
   if (f.has("robustness")) s.quality.robustness = read_perturbation(f.map("robustness"), s.quality.robustness);
@@ -369,6 +370,7 @@ void read_optimizer(Fields& f, Scenario& s, const std::filesystem::path&) {
   s.optimizer.budget = f.integer_in("budget", 1, 1000000, 60);
   s.optimizer.wall_time_s = f.number_in("wall_time_s", 0, 1e7, 0);
   s.optimizer.tolerance = f.number_in("tolerance", 0, 1, 1e-3, true);
+  s.optimizer.initial_step = f.number_in("initial_step", 0.001, 1, 0.1);
   f.finish();
 }
 

@@ -151,3 +151,56 @@ TEST(RunDesign, ImprovesAndResumesToTheSameResultAfterAStop) {
   EXPECT_EQ(resumed.best.Q, whole.best.Q);
   EXPECT_EQ(resumed.evaluations, whole.evaluations);
 }
+
+// A strategy of two phases ("direct-l+nelder-mead"): the global search spends half the budget,
+// then Nelder–Mead starts from the best design it found, with its first simplex initial_step
+// away along each axis; killed in the second phase and resumed, it ends exactly as the whole run.
+TEST(RunDesign, TwoPhasesHandTheBestOnAndResumeExactly) {
+  test::TempDir dir;
+  const auto opt = nlopt_plugin();
+  const DesignSpace space(specs());
+  DesignSettings settings;
+  settings.budget = 40;
+  settings.algorithm = "direct-l+nelder-mead";
+  settings.initial_step = 0.05;
+  const ParamValues start{{"a", 6}, {"b", 36}};
+  Journal full(dir / "full.jsonl", false);
+  const DesignResult whole = run_design(space, start, *opt, settings, analytic, full);
+  ASSERT_EQ(whole.evaluations, 40);
+  const auto& e = full.entries();
+  const JournalEntry* best_first = &e[0];
+  for (int k = 0; k < 20; ++k)
+    if (e[k].score > best_first->score) best_first = &e[k];
+  // the second phase's first new point: the best of the first, one axis moved by the step
+  int moved = 0;
+  for (std::size_t i = 0; i < e[20].x.size(); ++i) {
+    const double d = std::abs(e[20].x[i] - best_first->x[i]);
+    if (d > 1e-12) {
+      ++moved;
+      EXPECT_NEAR(d, 0.05, 1e-12);
+    }
+  }
+  EXPECT_EQ(moved, 1);
+  EXPECT_GE(whole.best.score, best_first->score);
+  EXPECT_GT(whole.best.Q, whole.start.Q + 0.1);
+
+  struct Stop {};
+  int n = 0;
+  DesignEvaluator dying = [&](const ParamValues& v) {
+    if (++n > 27) throw Stop{};
+    return analytic(v);
+  };
+  {
+    Journal j(dir / "part.jsonl", false);
+    EXPECT_THROW(run_design(space, start, *opt, settings, dying, j), Stop);
+  }
+  Journal j(dir / "part.jsonl", true);
+  const DesignResult resumed = run_design(space, start, *opt, settings, analytic, j);
+  EXPECT_EQ(resumed.best.x, whole.best.x);
+  EXPECT_EQ(resumed.best.Q, whole.best.Q);
+  ASSERT_EQ(j.entries().size(), e.size());
+  for (std::size_t k = 0; k < e.size(); ++k) EXPECT_EQ(j.entries()[k].x, e[k].x) << k;
+  settings.algorithm = "direct-l+sbplx+nelder-mead";
+  Journal three(dir / "three.jsonl", false);
+  EXPECT_THROW(run_design(space, start, *opt, settings, analytic, three), InputError);
+}

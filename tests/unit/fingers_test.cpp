@@ -289,6 +289,38 @@ TEST(IfmImprint, TorusAndGearFromStlGetValidFingers) {
   }
 }
 
+// The base's size as parameters: fixed at the scenario's base (the paper's fingers) unless the
+// scenario gives bounds. On the cube (30 mm, blocks 10 x 20 x 50, tips 10 mm above its base) a
+// 40 mm wide right finger standing 2 mm forward, imprinted 2 mm deep without clearance, funnel or
+// smoothing: the right block is 40 x 50 x 12 mm less a 30 x 20 x 2 mm pocket (the cube's whole
+// face now lies under it, with walls at its edges); the left is 20 x 50 x 12 less 20 x 20 x 2.
+TEST(IfmImprint, BaseWidthAndStandoffAreFixedUnlessTheScenarioFreesThem) {
+  Case u = setup(test::scenario("cube"), "ifm");
+  std::map<std::string, ParamSpec> spec;
+  for (const ParamSpec& p : u.method.params) spec[p.name] = p;
+  ASSERT_EQ(spec.count("width_left"), 1u);
+  EXPECT_TRUE(spec["width_left"].fixed);
+  EXPECT_EQ(spec["width_right"].start, 20.0);
+  EXPECT_TRUE(spec["standoff"].fixed);
+  EXPECT_EQ(spec["standoff"].start, 0.0);
+  EXPECT_THROW(generate_fingers(u.method, u.s, u.object, {{"width_right", 40}}), InvalidDesign);
+
+  test::set_section(u.s, "ifm.parameters.width_right_mm", "{start: 20, min: 20, max: 44}");
+  test::set_section(u.s, "ifm.parameters.standoff_mm", "{start: 0, min: 0, max: 3}");
+  u.method = load_finger_method(Registry::global(), u.s, "ifm");
+  const GeneratedFingers g = generate_fingers(u.method, u.s, u.object,
+                                              {{"width_right", 40}, {"standoff", 2}, {"depth", 2}, {"clearance", 0}, {"funnel_width", 0}, {"smoothing", 0}});
+  expect_printable(g, "cube, wide right finger");
+  const Aabb left = bounding_box(g.pair.left), right = bounding_box(g.pair.right);
+  EXPECT_NEAR(right.size().y(), 0.040, 1e-9);
+  EXPECT_NEAR(left.size().y(), 0.020, 1e-9);
+  EXPECT_NEAR(right.max.x(), 0.002, 1e-9);  // the face 2 mm forward of the jaw's face plane
+  EXPECT_NEAR(left.max.x(), 0.002, 1e-9);
+  EXPECT_NEAR(right.size().x(), 0.012, 1e-9);
+  EXPECT_NEAR(signed_volume(g.pair.right) * 1e9, 40 * 50 * 12 - 30 * 20 * 2, 0.03 * 1200);
+  EXPECT_NEAR(signed_volume(g.pair.left) * 1e9, 20 * 50 * 12 - 20 * 20 * 2, 0.03 * 800);
+}
+
 TEST(IfmImprint, InvalidParametersAreRefusedCleanly) {
   Case u = setup(test::scenario("bracket"), "ifm");
   EXPECT_THROW(generate_fingers(u.method, u.s, u.object, {{"depth", 2.5}}), InvalidDesign);      // above the scenario's bound

@@ -325,3 +325,15 @@ TEST(QualityW, MeanOverHeldGraspsWhateverTheThreadCount) {
   EXPECT_EQ(W1, W2);  // bit for bit
   EXPECT_NEAR(W1, sum / 40, 1e-15);
 }
+
+// quality.objective "aligned": the aligned share of the evaluation set leads and Q only breaks
+// ties, so one more aligned grasp beats any gain in Q; "paper" is Q itself.
+TEST(QualityObjective, AlignedShareLeadsAndQOnlyBreaksTies) {
+  EXPECT_EQ(design_score("paper", 0.4, 3, 10), 0.4);
+  EXPECT_GT(design_score("aligned", 0.0, 4, 10), design_score("aligned", 1.0, 3, 10));
+  EXPECT_GT(design_score("aligned", 0.6, 3, 10), design_score("aligned", 0.5, 3, 10));
+  EXPECT_DOUBLE_EQ(design_score("aligned", 1.0, 10, 10), 1.0);
+  EXPECT_DOUBLE_EQ(design_score("aligned", 0.0, 0, 10), 0.0);
+  EXPECT_NEAR(design_score("aligned", 0.5, 5, 10), 5.25 / 10.5, 1e-15);
+  EXPECT_THROW(design_score("best", 0.5, 5, 10), std::invalid_argument);
+}

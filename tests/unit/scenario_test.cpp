@@ -115,6 +115,10 @@ TEST(Scenario, HeatshieldPfoStartValuesAreTable3) {
 TEST(Scenario, UnknownKeyNamesLineAndAllowedKeys) {
   expect_error("mass_g: 50", "mass_kg: 0.05", {"scenario.yaml:", "object.mass_kg", "unknown key", "mass_g"});
 }
+TEST(Scenario, ObjectiveIsThePapersQOrTheAlignedShare) {
+  EXPECT_EQ(load_scenario(test::scenario("cube")).quality.objective, "paper");  // the default
+  expect_error("quality:\n", "quality:\n  objective: best\n", {"quality.objective", "paper", "aligned"});
+}
 TEST(Scenario, MissingRequiredKey) { expect_error("  mass_g: 50\n", "", {"object.mass_g", "required"}); }
 TEST(Scenario, NegativeMass) { expect_error("mass_g: 50", "mass_g: -5", {"object.mass_g", "out of range"}); }
 TEST(Scenario, WrongType) { expect_error("mass_g: 50", "mass_g: heavy", {"object.mass_g", "not a number"}); }

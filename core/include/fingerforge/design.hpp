@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -35,6 +36,9 @@ struct JournalEntry {
   std::vector<double> x;      ///< point in the unit box
   ParamValues params;         ///< in parameter units
   double Q = 0;
+  /// What the search maximizes (quality.objective): Q, or the aligned share first. NaN from an
+  /// evaluator: Q (run_design fills it in).
+  double score = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, double> indices;
   std::map<std::string, int> counts;  ///< evaluation set outcomes by reason
   std::string refused;        ///< why the design could not be made (Q = 0), or ""
@@ -57,13 +61,19 @@ class Journal {
 };
 
 struct DesignSettings {
+  /// One algorithm of the optimizer, or two joined by '+' ("direct-l+nelder-mead"): the first
+  /// searches for half the budget, the second goes on from the best design the first found.
   std::string algorithm = "nelder-mead";
   int budget = 60;               ///< evaluations, the start included
   double max_time_s = 0;
   double x_tolerance = 1e-3;
+  double initial_step = 0.1;     ///< first simplex / trust-region size in the unit box
   std::uint64_t seed = 1;
   int threads = 0;
 };
+
+/// The algorithms of a strategy: "a" → {a}; "a+b" → {a, b}.
+std::vector<std::string> strategy_phases(const std::string& algorithm);
 
 struct DesignResult {
   JournalEntry start, best;

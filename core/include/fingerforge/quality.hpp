@@ -80,6 +80,7 @@ double volume_index(double finger_volume_m3, double volume_limit_m3);
 struct QualityReport {
   std::map<std::string, double> index;  ///< S C R A W T V
   double Q = 0;
+  double score = 0;  ///< what the design search maximizes (quality.objective; design_score)
   Alignment align;
   double aligned_fraction = 0;  ///< Eq. 2: success / held (evaluation set)
   double stress_left_Pa = 0, stress_right_Pa = 0;
@@ -90,6 +91,12 @@ struct QualityReport {
 
 /// Q = (∏ q_i^w_i)^(1/Σ w_i); indices with weight 0 drop out; a 0 index with weight > 0 gives 0.
 double objective(const std::map<std::string, double>& index, const std::map<std::string, double>& weights);
+
+/// What a design search maximizes (quality.objective). "paper": Q. "aligned": the aligned
+/// fraction of the evaluation set led, Q only breaking ties: (success + Q/2) / (n + 1/2) over
+/// the n grasps that did not fail in simulation, so one more aligned grasp (1 in the numerator)
+/// always outweighs any difference of Q (at most 1/2 there). Both lie in [0, 1].
+double design_score(const std::string& objective, double Q, int success, int valid_grasps);
 
 /// All indices of one design from its simulated sets. The wrench hulls (a 6-D Qhull per held
 /// grasp, as costly as simulating it) are computed on `threads` threads (0: all cores); the

@@ -54,6 +54,7 @@ QualityReport evaluate_quality(const Scenario& s, const GraspModel& model, const
   q.volume_m3 = finger_volume(model.fingers);
   q.index["V"] = volume_index(q.volume_m3, s.quality.volume_limit_m3);
   q.Q = objective(q.index, s.quality.weights);
+  q.score = design_score(s.quality.objective, q.Q, q.evaluation.success, q.evaluation.valid());
 
   for (const OutcomeCounts* c : {&q.evaluation, &q.robustness})
     if (c->total > 0 && c->simulation > 0.05 * c->total) {

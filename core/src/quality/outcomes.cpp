@@ -1,5 +1,7 @@
 // S and R (held fractions), outcome counting, and the objective Q.
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "fingerforge/quality.hpp"
 
@@ -38,6 +40,12 @@ double objective(const std::map<std::string, double>& index, const std::map<std:
     sum_w += w;
   }
   return sum_w > 0 ? std::exp(sum / sum_w) : 0.0;
+}
+
+double design_score(const std::string& objective, double Q, int success, int valid_grasps) {
+  if (objective == "paper") return Q;
+  if (objective == "aligned") return (success + 0.5 * Q) / (std::max(0, valid_grasps) + 0.5);
+  throw std::invalid_argument("design_score: unknown objective '" + objective + "'");
 }
 
 }  // namespace ff

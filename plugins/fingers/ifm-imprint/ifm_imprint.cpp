@@ -3,19 +3,24 @@
 // (clearance, funnel, smoothing) by the few numbers the optimizer varies. See imprint.hpp for
 // the method and docs/plugins.md for the parameters.
 #include "fingerforge/sdk/fingers.hpp"
+#include "base_size.hpp"
 #include "imprint.hpp"
 
 namespace {
 
 class IfmImprint final : public ff::FingerGenerator {
  public:
-  std::vector<ff::ParamSpec> parameters(const ff::Scenario& s) const override { return ff::ifm::imprint_parameters(s); }
+  std::vector<ff::ParamSpec> parameters(const ff::Scenario& s) const override {
+    // the base's size: fixed at the scenario's base shapes unless fingers.ifm.parameters frees it
+    return ff::ifm::imprint_parameters(s, ff::ifm::base_size_parameters(s));
+  }
 
   ff::FingerPair generate(const ff::FingerRequest& req) const override {
     const ff::Scenario& s = *req.scenario;
     const double cell = ff::ifm::section(s).cell_m;
-    const ff::ifm::ImprintedPair imp = ff::ifm::imprint_pair(*req.host, s, *req.object, ff::ifm::base_height_field(s.fingers.left, cell),
-                                                             ff::ifm::base_height_field(s.fingers.right, cell), req.values);
+    const ff::ifm::ImprintedPair imp =
+        ff::ifm::imprint_pair(*req.host, s, *req.object, ff::ifm::sized_base_field(s, ff::Side::Left, req.values, cell),
+                              ff::ifm::sized_base_field(s, ff::Side::Right, req.values, cell), req.values);
     ff::FingerPair pair;
     pair.closed_travel_m = imp.closed_travel_m;
     pair.closed_shift_x_T_m = imp.closed_shift_x_T_m;

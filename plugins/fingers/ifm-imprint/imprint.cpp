@@ -171,7 +171,7 @@ IfmSpec section(const Scenario& s) {
   return ifm;
 }
 
-std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
+std::vector<ParamSpec> imprint_parameters(const Scenario& s, const std::vector<ParamSpec>& more) {
   std::vector<ParamSpec> d{
       {"depth", "mm", 1.0, 0.0, 5.0, false},             // closing past first contact
       {"clearance", "mm", 0.2, 0.0, 2.0, false},         // object grown by this before cutting
@@ -181,6 +181,7 @@ std::vector<ParamSpec> imprint_parameters(const Scenario& s) {
       {"cut_left", "", 1.0, 0.0, 1.0, true},             // 1: the left finger gets a cut-out
       {"cut_right", "", 1.0, 0.0, 1.0, true},
   };
+  d.insert(d.end(), more.begin(), more.end());
   return apply_overrides(d, section(s).params, s.file.string() + ": fingers.ifm.parameters");
 }
 

@@ -59,7 +59,8 @@ IfmSpec section(const Scenario& s);
 
 /// The parameters of the imprint (depth, clearance, funnel, smoothing, which fingers are cut)
 /// with the scenario's fingers.ifm.parameters applied: what every imprinting generator offers.
-std::vector<ParamSpec> imprint_parameters(const Scenario& s);
+/// `more` are a generator's own parameters (e.g. the base's size), overridable the same way.
+std::vector<ParamSpec> imprint_parameters(const Scenario& s, const std::vector<ParamSpec>& more = {});
 
 /// Both fingers imprinted at the imprint pose: the object at the nominal grasp, centred between
 /// the coupled fingers so that both touch at the same travel, then closed `depth` further.

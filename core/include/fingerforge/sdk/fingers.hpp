@@ -35,7 +35,8 @@
 // 2: EngineSpec::name is empty unless the scenario names an engine (core fills in its default).
 // 3: the plugins' scenario sections (Scenario::fingers.sections, sdk/section.hpp) replace PfoSpec and
 //    IfmSpec, which core no longer reads.
-#define FF_SDK_FINGERS_VERSION 3u
+// 4: QualitySpec::objective (the paper's Q or the aligned share first), OptimizerSpec::initial_step.
+#define FF_SDK_FINGERS_VERSION 4u
 
 namespace ff {
 

@@ -160,6 +160,9 @@ struct PerturbationSpec {
 
 struct QualitySpec {
   std::map<std::string, double> weights{{"S", 1}, {"C", 0}, {"R", 0}, {"A", 1}, {"W", 0.1}, {"T", 0.01}, {"V", 0.01}};
+  /// What the optimizer maximizes: "paper" (Q), or "aligned" (the aligned fraction of the
+  /// evaluation set, Q breaking ties; quality.hpp: design_score).
+  std::string objective = "paper";
   PerturbationSpec evaluation;
   PerturbationSpec robustness{0, 0.010, 15.0 * 3.14159265358979323846 / 180.0, "uniform"};
   double stress_limit_Pa = 25e6;
@@ -188,6 +191,7 @@ struct OptimizerSpec {
   int budget = 60;
   double wall_time_s = 0;  ///< 0: unlimited
   double tolerance = 1e-3;
+  double initial_step = 0.1;  ///< first simplex / trust-region size in the unit box
 };
 
 struct Scenario {
