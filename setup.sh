@@ -64,7 +64,9 @@ case "$job" in
     # It ends by printing the path of the HTML report (results/bracket-ifm/report/index.html).
     # --objective aligned: the search keeps the design that aligns the most grasps (Q breaks ties);
     # the scenario's own objective is the paper's Q, for the reproduction (docs/quality.md).
-    build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --objective aligned --budget 30 --grasps 50 \
+    # --initial-step 0.3: on this design the larger first simplex aligned the most of the search
+    # strategies measured side by side (tests/bench/results/strategies.json).
+    build/fingerforge design scenarios/bracket/scenario.yaml --method ifm --objective aligned --initial-step 0.3 --budget 30 --grasps 50 \
       --align-every 4 -o results/bracket-ifm
     ;;
   test)

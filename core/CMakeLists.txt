@@ -55,6 +55,7 @@ add_library(fingerforge STATIC
   src/gripper_preset.cpp
   src/part_setup.cpp
   src/grasp.cpp
+  src/capture.cpp
   src/world_pool.cpp
   src/batch_runner.cpp
   src/record_io.cpp

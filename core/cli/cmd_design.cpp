@@ -180,6 +180,7 @@ int run(DesignOptions o) {
   const nlohmann::json fingers = write_finger_files(best, s, dir);
   session.use_fingers(best.pair);
   const Evaluation ev = evaluate_design(*session.simulator, sets, session.threads);
+  const CaptureAnalysis capture = analyze_capture(*session.model);
   {
     std::vector<ReplayRequest> replays{nominal_replay(session)};
     for (ReplayRequest& q : evaluation_replays(sets.evaluation, ev.evaluation)) replays.push_back(std::move(q));
@@ -205,6 +206,7 @@ int run(DesignOptions o) {
                         {"score_start", r.start.score},
                         {"score_best", r.best.score},
                         {"quality", quality_json(ev.quality, s)},
+                        {"capture", capture_json(capture)},
                         {"fingers", fingers["fingers"]}};
   write_file_atomic(dir / "convergence.svg", convergence_svg(journal.entries(), s.name + ": " + method.plugin + " " + settings.algorithm, s.quality.objective));
   if (!o.no_align) {
@@ -234,6 +236,7 @@ int run(DesignOptions o) {
     std::printf("  objective %s: %.4f -> %.4f\n", s.quality.objective.c_str(), r.start.score, r.best.score);
   for (const auto& [k, v] : r.best.params) std::printf("  %-14s %10.4g  (start %.4g)\n", k.c_str(), v, r.start.params.at(k));
   print_quality(ev.quality);
+  print_capture(capture);
   std::printf("written: %s/{left.stl,right.stl,fingers.json,design.json,journal.jsonl,convergence.svg%s,replays/}\n", dir.c_str(),
               o.no_align ? "" : ",alignment/");
   finish_report(dir, false);

@@ -36,7 +36,9 @@ Command add_evaluate_command(CLI::App& app) {
             const Evaluation e = evaluate_design(*session.simulator, sets, session.threads,
                                                  [&](std::size_t d, std::size_t) { progress.update(d); });
             progress.finish();
+            const CaptureAnalysis capture = analyze_capture(*session.model);
             nlohmann::json j = quality_json(e.quality, session.scenario);
+            j["capture"] = capture_json(capture);
             j["scenario"] = session.scenario.name;
             j["fingers"] = {{"method", session.model->fingers.method}, {"parameters", session.model->fingers.params}};
             j["engine"] = session.engine_name;
@@ -64,6 +66,7 @@ Command add_evaluate_command(CLI::App& app) {
                           session.model->fingers.method.c_str(), session.engine_name.c_str(),
                           static_cast<unsigned long long>(session.seed), e.wall_s);
               print_quality(e.quality);
+              print_capture(capture);
             }
             if (!out->empty()) finish_report(*out, *json);
             return kExitOk;

@@ -13,6 +13,7 @@
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/units.hpp"
 #include "fingers_json.hpp"
+#include "report_json.hpp"
 #include "session.hpp"
 
 namespace ff::cli {
@@ -159,7 +160,9 @@ Command add_fingers_command(CLI::App& app) {
               g.right_check = check_printable(g.pair.right, s.fingers.wall_check_cell_m);
             }
             const std::filesystem::path dir = *out;
-            const nlohmann::json report = write_finger_files(g, s, dir);
+            nlohmann::json report = write_finger_files(g, s, dir);
+            const CaptureAnalysis capture = analyze_capture(compile_model(s, g.pair, &object));
+            report["capture"] = capture_json(capture);
             if (*json) {
               std::cout << report.dump(2) << '\n';
             } else {
@@ -170,6 +173,7 @@ Command add_fingers_command(CLI::App& app) {
                             f["triangles"].get<std::size_t>(), f["volume_mm3"].get<double>(), f["min_wall_mm"].get<double>(),
                             (dir / f["file"].get<std::string>()).c_str());
               }
+              print_capture(capture);
             }
             return kExitOk;
           }};

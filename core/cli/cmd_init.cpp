@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -21,6 +22,9 @@
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/part_setup.hpp"
 #include "fingerforge/units.hpp"
+#include "fingerforge/finger_design.hpp"
+#include "fingerforge/registry.hpp"
+#include "report_json.hpp"
 #include "session.hpp"
 
 namespace ff::cli {
@@ -302,12 +306,25 @@ int run_init(const InitOptions& o) {
     t.grasp_note = n.str();
   }
   write_file_atomic(tmp / "scenario.yaml", scenario_yaml(name, t));
-  (void)load_checked_scenario(tmp / "scenario.yaml");  // read back by the real parser before it is handed over
+  const Scenario written = load_checked_scenario(tmp / "scenario.yaml");  // read back by the real parser before it is handed over
+  // What the imprint fingers `design` starts from can correct, before any design run.
+  std::optional<CaptureAnalysis> capture;
+  std::string no_capture;
+  try {
+    const TriMesh part_mesh = load_solid(written.object.mesh, "object");
+    const FingerMethod ifm = load_finger_method(Registry::global(), written, written.fingers.method);
+    capture = analyze_capture(compile_model(written, generate_fingers(ifm, written, part_mesh, {}).pair, &part_mesh));
+  } catch (const InvalidDesign& e) {
+    no_capture = e.what();  // a design that cannot be made at its start: design says so too
+  }
   if (std::filesystem::exists(out)) std::filesystem::remove(out);  // empty (checked above)
   if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
   std::filesystem::rename(tmp, out);
   cleanup.p.clear();
   std::printf("wrote %s (part.stl, fixture.stl, gripper.urdf, gripper.yaml)\n", (out / "scenario.yaml").c_str());
+  std::printf("the start of the design, imprint fingers at their start values:\n");
+  if (capture) print_capture(*capture);
+  else std::printf("  cannot be made: %s\n", no_capture.c_str());
   std::printf("next: fingerforge design %s -o %s\n", (out / "scenario.yaml").c_str(), (out / "design").c_str());
   return kExitOk;
 }

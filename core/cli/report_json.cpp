@@ -29,6 +29,26 @@ nlohmann::json quality_json(const QualityReport& q, const Scenario& s) {
           {"warnings", q.warnings}};
 }
 
+nlohmann::json capture_json(const CaptureAnalysis& c) {
+  nlohmann::json axes = nlohmann::json::array();
+  for (const AxisCapture& a : c.axes) {
+    const double unit = a.angular ? 180 / 3.14159265358979323846 : 1e3;
+    axes.push_back({{"axis", a.axis},
+                    {"unit", a.angular ? "deg" : "mm"},
+                    {"correctable", a.correctable},
+                    {"reach_minus", a.reach_minus * unit},
+                    {"reach_plus", a.reach_plus * unit},
+                    {"scanned", a.scanned * unit},
+                    {"reason", a.reason}});
+  }
+  return axes;
+}
+
+void print_capture(const CaptureAnalysis& c) {
+  std::printf("  what these fingers correct (geometry at the nominal grasp):\n");
+  for (const std::string& l : capture_lines(c)) std::printf("    %s\n", l.c_str());
+}
+
 void print_quality(const QualityReport& q) {
   std::printf("  S %.3f  C %.3f  R %.3f  A %.3f  W %.4f  T %.3f  V %.3f   Q = %.4f\n", q.index.at("S"), q.index.at("C"),
               q.index.at("R"), q.index.at("A"), q.index.at("W"), q.index.at("T"), q.index.at("V"), q.Q);

@@ -2,6 +2,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "fingerforge/capture.hpp"
 #include "fingerforge/evaluation.hpp"
 #include "fingerforge/quality.hpp"
 
@@ -13,5 +14,8 @@ nlohmann::json counts_json(const OutcomeCounts& c);
 nlohmann::json quality_json(const QualityReport& q, const Scenario& s);
 /// Prints the indices as a small table on stdout.
 void print_quality(const QualityReport& q);
+/// The capture analysis per axis (reach in mm or deg, and why not) and its printout.
+nlohmann::json capture_json(const CaptureAnalysis& c);
+void print_capture(const CaptureAnalysis& c);
 
 }  // namespace ff::cli

@@ -366,7 +366,7 @@ void read_engine(Fields& f, Scenario& s, const std::filesystem::path&) {
 // optimizer: the optimizer plugin, algorithm and budget
 void read_optimizer(Fields& f, Scenario& s, const std::filesystem::path&) {
   s.optimizer.name = f.string("name", "nlopt");
-  s.optimizer.algorithm = f.string("algorithm", "nelder-mead");
+  s.optimizer.algorithm = f.string("algorithm", OptimizerSpec{}.algorithm);
   s.optimizer.budget = f.integer_in("budget", 1, 1000000, 60);
   s.optimizer.wall_time_s = f.number_in("wall_time_s", 0, 1e7, 0);
   s.optimizer.tolerance = f.number_in("tolerance", 0, 1, 1e-3, true);

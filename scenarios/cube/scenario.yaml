@@ -20,6 +20,13 @@ fingers:
     right: {shape: block, size_mm: [10, 20, 50]}
   tcp_depth_mm: 10
   method: ifm
+  ifm:
+    parameters:
+      # The base's width is designed: 20 mm faces on the 30 mm cube see none of its edges across
+      # the pads, so nothing pushes an offset part back along y; from 36 mm (30 + 2 x 3 mm of
+      # uncertainty) the whole face lies in the imprint, with walls at its edges.
+      width_left_mm:  {start: 20, min: 20, max: 44}
+      width_right_mm: {start: 20, min: 20, max: 44}
 # TCP 15 mm above the cube's bottom face, approaching straight down (z_T = −z_O).
 grasp:
   nominal: {xyz_mm: [0, 0, 20], rpy_deg: [180, 0, 0]}

@@ -290,20 +290,27 @@ TEST(IfmImprint, TorusAndGearFromStlGetValidFingers) {
 }
 
 // The base's size as parameters: fixed at the scenario's base (the paper's fingers) unless the
-// scenario gives bounds. On the cube (30 mm, blocks 10 x 20 x 50, tips 10 mm above its base) a
+// scenario gives bounds (the bracket's do not; the cube's free the widths). On the cube (30 mm,
+// blocks 10 x 20 x 50, tips 10 mm above its base) a
 // 40 mm wide right finger standing 2 mm forward, imprinted 2 mm deep without clearance, funnel or
 // smoothing: the right block is 40 x 50 x 12 mm less a 30 x 20 x 2 mm pocket (the cube's whole
 // face now lies under it, with walls at its edges); the left is 20 x 50 x 12 less 20 x 20 x 2.
 TEST(IfmImprint, BaseWidthAndStandoffAreFixedUnlessTheScenarioFreesThem) {
+  {
+    Case b = setup(test::scenario("bracket"), "ifm");
+    std::map<std::string, ParamSpec> spec;
+    for (const ParamSpec& p : b.method.params) spec[p.name] = p;
+    EXPECT_EQ(spec.count("width_left"), 0u);  // the round finger has no width of its own
+    ASSERT_EQ(spec.count("width_right"), 1u);
+    EXPECT_TRUE(spec["width_right"].fixed);
+    EXPECT_EQ(spec["width_right"].start, 10.0);
+    EXPECT_TRUE(spec["standoff"].fixed);
+    EXPECT_EQ(spec["standoff"].start, 0.0);
+    EXPECT_THROW(generate_fingers(b.method, b.s, b.object, {{"width_right", 20}}), InvalidDesign);
+  }
   Case u = setup(test::scenario("cube"), "ifm");
-  std::map<std::string, ParamSpec> spec;
-  for (const ParamSpec& p : u.method.params) spec[p.name] = p;
-  ASSERT_EQ(spec.count("width_left"), 1u);
-  EXPECT_TRUE(spec["width_left"].fixed);
-  EXPECT_EQ(spec["width_right"].start, 20.0);
-  EXPECT_TRUE(spec["standoff"].fixed);
-  EXPECT_EQ(spec["standoff"].start, 0.0);
-  EXPECT_THROW(generate_fingers(u.method, u.s, u.object, {{"width_right", 40}}), InvalidDesign);
+  for (const ParamSpec& p : u.method.params)
+    if (p.name == "width_left") EXPECT_FALSE(p.fixed);  // the cube's scenario frees it
 
   test::set_section(u.s, "ifm.parameters.width_right_mm", "{start: 20, min: 20, max: 44}");
   test::set_section(u.s, "ifm.parameters.standoff_mm", "{start: 0, min: 0, max: 3}");

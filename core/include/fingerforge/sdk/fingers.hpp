@@ -36,7 +36,8 @@
 // 3: the plugins' scenario sections (Scenario::fingers.sections, sdk/section.hpp) replace PfoSpec and
 //    IfmSpec, which core no longer reads.
 // 4: QualitySpec::objective (the paper's Q or the aligned share first), OptimizerSpec::initial_step.
-#define FF_SDK_FINGERS_VERSION 4u
+// 5: OptimizerSpec::algorithm defaults to crs2+nelder-mead.
+#define FF_SDK_FINGERS_VERSION 5u
 
 namespace ff {
 

@@ -187,7 +187,8 @@ struct EngineSpec {
 
 struct OptimizerSpec {
   std::string name = "nlopt";
-  std::string algorithm = "nelder-mead";
+  /// a global search for half the budget, then Nelder–Mead from its best (tests/bench/strategies.sh)
+  std::string algorithm = "crs2+nelder-mead";
   int budget = 60;
   double wall_time_s = 0;  ///< 0: unlimited
   double tolerance = 1e-3;
