@@ -32,6 +32,20 @@ JournalEntry analytic(const ParamValues& v) {
   return e;
 }
 
+// A design run into `journal` that is killed (an exception from the evaluator) after `n`
+// evaluations of `analytic`.
+void run_until_killed(const DesignSpace& space, const ParamValues& start, const Optimizer& opt, const DesignSettings& settings,
+                      const std::filesystem::path& journal, int n) {
+  struct Stop {};
+  int done = 0;
+  DesignEvaluator dying = [&](const ParamValues& v) {
+    if (++done > n) throw Stop{};
+    return analytic(v);
+  };
+  Journal j(journal, false);
+  EXPECT_THROW(run_design(space, start, opt, settings, dying, j), Stop);
+}
+
 }  // namespace
 
 TEST(NloptOptimizer, EveryAlgorithmFindsTheMaximumOfABump) {
@@ -127,16 +141,7 @@ TEST(RunDesign, ImprovesAndResumesToTheSameResultAfterAStop) {
   EXPECT_EQ(whole.evaluations, 40);
 
   // Stop after 17 evaluations (as a kill would), then resume from the journal.
-  struct Stop {};
-  int n = 0;
-  DesignEvaluator dying = [&](const ParamValues& v) {
-    if (++n > 17) throw Stop{};
-    return analytic(v);
-  };
-  {
-    Journal j(dir / "part.jsonl", false);
-    EXPECT_THROW(run_design(space, start, *opt, settings, dying, j), Stop);
-  }
+  run_until_killed(space, start, *opt, settings, dir / "part.jsonl", 17);
   int fresh = 0;
   DesignEvaluator counting = [&](const ParamValues& v) {
     ++fresh;
@@ -184,16 +189,7 @@ TEST(RunDesign, TwoPhasesHandTheBestOnAndResumeExactly) {
   EXPECT_GE(whole.best.score, best_first->score);
   EXPECT_GT(whole.best.Q, whole.start.Q + 0.1);
 
-  struct Stop {};
-  int n = 0;
-  DesignEvaluator dying = [&](const ParamValues& v) {
-    if (++n > 27) throw Stop{};
-    return analytic(v);
-  };
-  {
-    Journal j(dir / "part.jsonl", false);
-    EXPECT_THROW(run_design(space, start, *opt, settings, dying, j), Stop);
-  }
+  run_until_killed(space, start, *opt, settings, dir / "part.jsonl", 27);
   Journal j(dir / "part.jsonl", true);
   const DesignResult resumed = run_design(space, start, *opt, settings, analytic, j);
   EXPECT_EQ(resumed.best.x, whole.best.x);
