@@ -90,7 +90,7 @@ Command add_compare_command(CLI::App& app) {
             for (const std::string& name : names) {
               auto engine = Registry::global().create<Engine>(name);
               // Settings belong to the engine that the scenario configures; others run with defaults.
-              const auto settings = name == s.engine.name ? session.engine_settings : std::map<std::string, std::string>{};
+              const auto settings = name == engine_name_of(s) ? session.engine_settings : std::map<std::string, std::string>{};
               const GraspSimulator sim(*engine, session.model, settings);
               PerEngine r;
               r.name = name;

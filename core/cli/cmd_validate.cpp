@@ -30,7 +30,7 @@ Command add_validate_command(CLI::App& app) {
             std::optional<Aabb> fixture_box;
             if (s.fixture.mesh) fixture_box = bounding_box(load_solid(*s.fixture.mesh, "fixture"));
             const Registry& reg = Registry::global();
-            if (!reg.names(PluginKind::Engine).empty()) reg.require(PluginKind::Engine, s.engine.name);
+            if (!reg.names(PluginKind::Engine).empty()) reg.require(PluginKind::Engine, engine_name_of(s));
             if (!reg.names(PluginKind::Fingers).empty()) {
               try {
                 reg.require(PluginKind::Fingers, s.fingers.method);
@@ -104,7 +104,7 @@ Command add_validate_command(CLI::App& app) {
                 {"fingers", {{"left", shape(s.fingers.left)}, {"right", shape(s.fingers.right)},
                              {"method", s.fingers.method}, {"tcp_depth_mm", s.fingers.tcp_depth_m * kMToMm}}},
                 {"nominal_grasp", pose_json(s.X_OT_nominal)},
-                {"engine", {{"name", s.engine.name}, {"settings", s.engine.settings}}},
+                {"engine", {{"name", engine_name_of(s)}, {"settings", s.engine.settings}}},
                 {"experiments",
                  {{"sweeps", sweeps},
                   {"sweep_grasps", s.sweep_grasp_count()},
@@ -151,7 +151,7 @@ Command add_validate_command(CLI::App& app) {
             for (const auto& j : solids)
               std::printf("    %-20s %7zu samples %9zu voxels %7.2f MiB\n", j["solid"].get<std::string>().c_str(),
                           j["samples"].get<std::size_t>(), j["active_voxels"].get<std::size_t>(), j["memory_mib"].get<double>());
-            std::printf("  engine: %s\n", s.engine.name.c_str());
+            std::printf("  engine: %s\n", engine_name_of(s).c_str());
             std::printf("  experiments: %d sweep grasps (", s.sweep_grasp_count());
             bool first = true;
             for (const auto& ax : s.sweeps) {

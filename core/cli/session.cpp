@@ -63,8 +63,8 @@ void add_alignment_weights_option(CLI::App& sub, SessionOptions& o) {
 
 Session::Session(const SessionOptions& o) : scenario(load_checked_scenario(o.scenario)), object(load_solid(scenario.object.mesh, "object")) {
   if (!o.alignment_weights.empty()) scenario.alignment.weights = o.alignment_weights;
-  engine_name = o.engine.empty() ? scenario.engine.name : o.engine;
-  engine_settings = o.engine.empty() || o.engine == scenario.engine.name ? scenario.engine.settings
+  engine_name = o.engine.empty() ? engine_name_of(scenario) : o.engine;
+  engine_settings = o.engine.empty() || o.engine == engine_name_of(scenario) ? scenario.engine.settings
                                                                         : std::map<std::string, std::string>{};
   for (const std::string& kv : o.engine_set) {
     const auto eq = kv.find('=');

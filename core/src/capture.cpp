@@ -125,14 +125,8 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
         // Along the closing axis the coupled fingers centre the part themselves, as far as the
         // open finger on that side clears it (beyond, it starts inside the part).
         const double room = side == 0 ? gl0 : gr0;
-        for (int k = 1; k <= K; ++k) {
-          const double d = sign * k * step;
-          if (k * step > room) {
-            why[side] = "beyond " + amount(room * unit) + " the open finger starts inside the part";
-            break;
-          }
-          reach = k * step;
-        }
+        reach = std::min(a.scanned, std::floor(room / step + 1e-9) * step);  // in whole scan steps, as the other axes
+        if (room < a.scanned) why[side] = "beyond " + amount(room * unit) + " the open finger starts inside the part";
       } else {
         const double threshold = 2 * mu * (a.angular ? lever[i - 3] : 1.0);  // dC per unit offset that beats friction
         const double play = a.angular ? tol_ang : tol_lin;

@@ -82,7 +82,7 @@ int bench_grasps(int repeats) {
       const auto model = std::make_shared<const GraspModel>(compile_model(s, fingers, &object));
       for (const std::string& engine_name : bench_engines()) {
         const auto engine = Registry::global().create<Engine>(engine_name);
-        const GraspSimulator sim(*engine, model, engine_name == s.engine.name ? s.engine.settings : std::map<std::string, std::string>{});
+        const GraspSimulator sim(*engine, model, engine_name == engine_name_of(s) ? s.engine.settings : std::map<std::string, std::string>{});
         sim.nominal_record();  // settle and nominal once, as every batch does
         std::vector<double> wall;
         long steps = 0;

@@ -144,6 +144,19 @@ TEST(Cli, ValidateTextForHeatshield) {
   EXPECT_NE(r.out.find("1526 sweep grasps"), std::string::npos) << r.out;
 }
 
+// A scenario without an `engine:` section runs on the documented default (ode): the peg and
+// the stlbox scenarios ship without one.
+TEST(Cli, AScenarioWithoutAnEngineSectionRunsOnTheDefaultEngine) {
+  for (const char* name : {"peg", "stlbox"}) {
+    const CliRun v = run("validate --json " + scen(name));
+    ASSERT_EQ(v.code, 0) << name << ": " << v.err;
+    EXPECT_EQ(nlohmann::json::parse(v.out)["engine"]["name"], "ode") << name;
+  }
+  const CliRun s = run("simulate --json " + scen("peg"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_EQ(nlohmann::json::parse(s.out)["engine"], "ode");
+}
+
 TEST(Cli, ValidateRefusesTypoWithLocation) {
   ff::test::TempDir dir;
   std::FILE* in = std::fopen(scen("cube").c_str(), "r");

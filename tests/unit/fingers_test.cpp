@@ -310,7 +310,9 @@ TEST(IfmImprint, BaseWidthAndStandoffAreFixedUnlessTheScenarioFreesThem) {
   }
   Case u = setup(test::scenario("cube"), "ifm");
   for (const ParamSpec& p : u.method.params)
-    if (p.name == "width_left") EXPECT_FALSE(p.fixed);  // the cube's scenario frees it
+    if (p.name == "width_left") {
+      EXPECT_FALSE(p.fixed);  // the cube's scenario frees it
+    }
 
   test::set_section(u.s, "ifm.parameters.width_right_mm", "{start: 20, min: 20, max: 44}");
   test::set_section(u.s, "ifm.parameters.standoff_mm", "{start: 0, min: 0, max: 3}");

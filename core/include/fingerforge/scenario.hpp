@@ -14,6 +14,10 @@ namespace ff {
 /// place core names an engine.
 inline constexpr const char* kDefaultEngine = "ode";
 
+/// The engine a scenario runs on: its `engine.name`, or kDefaultEngine when it names none (the
+/// SDK's EngineSpec::name stays empty then, as plugins see it).
+inline std::string engine_name_of(const Scenario& s) { return s.engine.name.empty() ? kDefaultEngine : s.engine.name; }
+
 /// The keys under `fingers` that core reads; every other key there is a fingers plugin's section.
 inline constexpr const char* kCoreFingersKeys[] = {"base", "tcp_depth_mm", "method", "min_wall_mm", "wall_check_cell_mm"};
 
