@@ -161,16 +161,13 @@ int run(DesignOptions o) {
                                       if (!replayed) ++fresh;
                                       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                                       const double eta = fresh > 0 ? el / fresh * (settings.budget - journal.entries().size()) : 0;
-                                      char b[300];
-                                      if (s.quality.objective == "paper")
-                                        std::snprintf(b, sizeof b, "evaluation %d of %d%s: Q %.4f%s, best %.4f, ETA %.0f s", e.k + 1,
-                                                      settings.budget, replayed ? " (from the journal)" : "", e.Q,
-                                                      e.refused.empty() ? "" : " (refused)", best.Q, std::max(0.0, eta));
-                                      else
-                                        std::snprintf(b, sizeof b, "evaluation %d of %d%s: %s %.4f (Q %.4f)%s, best %.4f, ETA %.0f s",
-                                                      e.k + 1, settings.budget, replayed ? " (from the journal)" : "",
-                                                      s.quality.objective.c_str(), e.score, e.Q, e.refused.empty() ? "" : " (refused)",
-                                                      best.score, std::max(0.0, eta));
+                                      // the score the search follows (under "paper" it is Q), then Q beside another objective's
+                                      char score[100], b[300];
+                                      if (s.quality.objective == "paper") std::snprintf(score, sizeof score, "Q %.4f", e.score);
+                                      else std::snprintf(score, sizeof score, "%s %.4f (Q %.4f)", s.quality.objective.c_str(), e.score, e.Q);
+                                      std::snprintf(b, sizeof b, "evaluation %d of %d%s: %s%s, best %.4f, ETA %.0f s", e.k + 1, settings.budget,
+                                                    replayed ? " (from the journal)" : "", score, e.refused.empty() ? "" : " (refused)",
+                                                    best.score, std::max(0.0, eta));
                                       log(b);
                                     });
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

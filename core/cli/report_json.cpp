@@ -16,7 +16,7 @@ nlohmann::json quality_json(const QualityReport& q, const Scenario& s) {
           {"Q", q.Q},
           {"objective", s.quality.objective},
           {"score", q.score},
-          {"aligned_share", q.evaluation.valid() > 0 ? static_cast<double>(q.evaluation.success) / q.evaluation.valid() : 0.0},
+          {"aligned_share", aligned_share(q.evaluation)},
           {"weights", s.quality.weights},
           {"evaluation", counts_json(q.evaluation)},
           {"robustness", counts_json(q.robustness)},
@@ -32,7 +32,7 @@ nlohmann::json quality_json(const QualityReport& q, const Scenario& s) {
 nlohmann::json capture_json(const CaptureAnalysis& c) {
   nlohmann::json axes = nlohmann::json::array();
   for (const AxisCapture& a : c.axes) {
-    const double unit = a.angular ? 180 / 3.14159265358979323846 : 1e3;
+    const double unit = a.angular ? units::kRadToDeg : units::kMToMm;
     axes.push_back({{"axis", a.axis},
                     {"unit", a.angular ? "deg" : "mm"},
                     {"correctable", a.correctable},
@@ -54,9 +54,8 @@ void print_quality(const QualityReport& q) {
               q.index.at("R"), q.index.at("A"), q.index.at("W"), q.index.at("T"), q.index.at("V"), q.Q);
   std::printf("  evaluation: %d grasps, %d success, %d misaligned, %d failure (%d simulation)\n", q.evaluation.total,
               q.evaluation.success, q.evaluation.misaligned, q.evaluation.failure, q.evaluation.simulation);
-  const int valid = q.evaluation.valid();
-  std::printf("  aligned: %.0f %% of the evaluation set; held: %.0f %%\n", valid > 0 ? 100.0 * q.evaluation.success / valid : 0.0,
-              valid > 0 ? 100.0 * q.evaluation.held() / valid : 0.0);
+  std::printf("  aligned: %.0f %% of the evaluation set; held: %.0f %%\n", 100 * aligned_share(q.evaluation),
+              100 * held_fraction(q.evaluation, 0.0));
   for (const auto& [k, n] : q.evaluation.by_reason)
     if (k.rfind("failure", 0) == 0) std::printf("    %-24s %d\n", k.c_str(), n);
   if (q.robustness.total > 0)

@@ -7,12 +7,15 @@
 #include <limits>
 
 #include "fingerforge/solid_field.hpp"
+#include "fingerforge/units.hpp"
 
 namespace ff {
 namespace {
 
+using units::kMToMm;
+using units::kRadToDeg;
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kRadToDeg = 180 / 3.14159265358979323846;
 const char* const kAxes[6] = {"x", "y", "z", "thx", "thy", "thz"};
 
 std::string fmt(const char* f, double a, double b = 0, double c = 0, double d = 0) {
@@ -92,7 +95,7 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
   const Scenario& s = m.scenario;
   const Closer closer(m, cs);
   const double mu = s.material.mu_finger_object;
-  const double tol_lin = s.alignment.epsilon / std::max(1e-9, s.alignment.w_lin) * 1e-3;           // m
+  const double tol_lin = s.alignment.epsilon / std::max(1e-9, s.alignment.w_lin) / kMToMm;        // m
   const double tol_ang = s.alignment.epsilon / std::max(1e-9, s.alignment.w_ang) / kRadToDeg;      // rad
   double gl0 = 0, gr0 = 0;
   const double C0 = closer.closure(Pose::Identity(), kInf, kInf, &gl0, &gr0);
@@ -114,7 +117,7 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
       continue;
     }
     const double step = a.angular ? cs.step_rad : cs.step_m;
-    const double unit = a.angular ? kRadToDeg : 1e3;
+    const double unit = a.angular ? kRadToDeg : kMToMm;
     auto amount = [&](double v) { return fmt(a.angular ? "%.1f deg" : "%.2f mm", v); };
     const int K = std::max(1, static_cast<int>(std::ceil(a.scanned / step - 1e-9)));
     std::string why[2];
@@ -158,7 +161,7 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
             // the end of the slopes (or none within the alignment tolerance)
             if (!pushing) {
               // closure per mm (or per degree) of the way back, against what friction needs
-              const double per = a.angular ? 1e3 / kRadToDeg : 1.0;
+              const double per = a.angular ? kMToMm / kRadToDeg : 1.0;
               why[side] = flat ? "no slope under the fingers: the closure does not change with the offset"
                                : fmt(a.angular ? "slopes too shallow for friction: %.3f mm of closure per deg against the %.3f needed (2 mu r)"
                                                : "slopes too shallow for friction: %.2f mm of closure per mm against the %.2f needed (2 mu)",
@@ -179,9 +182,9 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
     if (!a.correctable && i == 1) {
       const Aabb fl = bounding_box(m.fingers.left), fr = bounding_box(m.fingers.right);
       const double face = std::min(fl.size().y(), fr.size().y());
-      a.reason += fmt("; the finger faces span y %.1f ... %.1f mm", -face / 2 * 1e3, face / 2 * 1e3) +
+      a.reason += fmt("; the finger faces span y %.1f ... %.1f mm", -face / 2 * kMToMm, face / 2 * kMToMm) +
                   fmt("; a base wider than the part's face there plus %.1f mm each side would reach its edges",
-                      s.quality.evaluation.position_m * 1e3);
+                      s.quality.evaluation.position_m * kMToMm);
     }
   }
   return out;
@@ -190,7 +193,7 @@ CaptureAnalysis analyze_capture(const GraspModel& m, const CaptureSettings& cs) 
 std::vector<std::string> capture_lines(const CaptureAnalysis& c) {
   std::vector<std::string> lines;
   for (const AxisCapture& a : c.axes) {
-    const double unit = a.angular ? kRadToDeg : 1e3;
+    const double unit = a.angular ? kRadToDeg : kMToMm;
     std::string l = a.axis + ": ";
     if (a.correctable)
       l += fmt(a.angular ? "pushed back from %.1f to +%.1f deg (looked at +-%.1f)" : "pushed back from %.2f to +%.2f mm (looked at +-%.1f)",

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "fingerforge/grasp.hpp"
+#include "fingerforge/units.hpp"
 
 namespace ff {
 
@@ -39,7 +40,7 @@ struct CaptureAnalysis {
 
 struct CaptureSettings {
   double step_m = 0.00025;    ///< scan step of the translations
-  double step_rad = 0.5 * 3.14159265358979323846 / 180;  ///< and of the rotations
+  double step_rad = 0.5 * units::kDegToRad;  ///< and of the rotations
   double touch_m = 2e-5;      ///< penetration that counts as touching
 };
 

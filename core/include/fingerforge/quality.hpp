@@ -26,6 +26,9 @@ OutcomeCounts count_outcomes(const std::vector<GraspRecord>& records);
 /// S (evaluation set) and R (robustness set): held / (grasps − simulation failures); `empty`
 /// when the set has no valid grasp (R of no robustness set is 1, S of nothing is 0).
 double held_fraction(const OutcomeCounts& c, double empty);
+/// success / (grasps − simulation failures): the share of a set that ends aligned (0 when it
+/// has no valid grasp).
+double aligned_share(const OutcomeCounts& c);
 
 /// C: distinct held grasps / distinct grasps, each list reduced on its own by a greedy
 /// neighbourhood filter in (position, approach axis, rotation about it).

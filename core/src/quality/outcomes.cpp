@@ -42,6 +42,8 @@ double objective(const std::map<std::string, double>& index, const std::map<std:
   return sum_w > 0 ? std::exp(sum / sum_w) : 0.0;
 }
 
+double aligned_share(const OutcomeCounts& c) { return c.valid() > 0 ? static_cast<double>(c.success) / c.valid() : 0.0; }
+
 double design_score(const std::string& objective, double Q, int success, int valid_grasps) {
   if (objective == "paper") return Q;
   if (objective == "aligned") return (success + 0.5 * Q) / (std::max(0, valid_grasps) + 0.5);
