@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -135,6 +136,54 @@ nlohmann::json alignment_data(const fs::path& csv, const std::set<std::string>& 
           {"note", "success = held and within the scenario's alignment tolerance of the expected pose on every axis"}};
 }
 
+// How far the sweeps of an alignment run stayed aligned on each side of the nominal grasp, per
+// axis: the last offset towards each side up to which every grasp ended in success (0 when
+// the first one off the nominal did not), and the sweep's step there. The report sets it beside
+// the capture analysis's prediction (capture.hpp), which is what the capture test checks too.
+nlohmann::json measured_reach(const nlohmann::json& alignment) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const nlohmann::json& ax : alignment.at("axes")) {
+    std::vector<std::pair<double, bool>> s;
+    for (const nlohmann::json& x : ax.at("samples")) s.emplace_back(x.at("offset").get<double>(), x.at("outcome") == "success");
+    std::sort(s.begin(), s.end());
+    auto reach = [&](double sign) {
+      double r = 0, step = std::numeric_limits<double>::infinity(), last = 0;
+      bool open = true;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const auto& [off, ok] = sign > 0 ? s[k] : s[s.size() - 1 - k];
+        const double d = sign * off;
+        if (d <= 0) continue;
+        step = std::min(step, d - last);
+        last = d;
+        if (!open) continue;
+        if (!ok) open = false;
+        else r = d;
+      }
+      return std::pair{r, std::isfinite(step) ? step : 0.0};
+    };
+    const auto [minus, step_minus] = reach(-1);
+    const auto [plus, step_plus] = reach(+1);
+    out[ax.at("axis").get<std::string>()] = {{"reach_minus", minus}, {"reach_plus", plus}, {"step", std::max(step_minus, step_plus)},
+                                             {"unit", ax.at("unit")}};
+  }
+  return out;
+}
+
+// The report's first screen: held and aligned shares of the evaluation set, the capture
+// analysis (predicted) and the sweeps' reach (measured), from what the run wrote.
+nlohmann::json answer_data(const nlohmann::json* quality, const nlohmann::json* capture, const nlohmann::json* alignment) {
+  nlohmann::json a = nlohmann::json::object();
+  if (quality) {
+    const nlohmann::json& c = quality->at("evaluation");
+    a["grasps"] = c.at("grasps");
+    // older run folders lack some of these: the page shows a dash
+    for (const char* k : {"aligned_share", "held_share", "objective"}) a[k] = quality->value(k, nlohmann::json(nullptr));
+  }
+  if (capture) a["capture"] = *capture;
+  if (alignment) a["measured"] = measured_reach(*alignment);
+  return a;
+}
+
 // A replay file in the page's form: frames thinned to at most kMaxFrames (phase changes and
 // the last frame kept), contacts on the object only, as [p (mm), force on the object (N),
 // the other body's id].
@@ -248,8 +297,11 @@ nlohmann::json report_data(const fs::path& dir) {
                                                                                    : src.at("timings").at("threads")}};
   std::string headline;
   char b[400];
+  nlohmann::json quality_raw, capture;  // for the first screen (answer_data), where the run wrote them
   if (kind == "design") {
     const nlohmann::json d = read_json(dir / "design.json");
+    quality_raw = d.at("quality");
+    capture = d.value("capture", nlohmann::json(nullptr));
     const nlohmann::json start{{"indices", d.at("start_indices")}, {"Q", d.at("q_start")}};
     R["quality"] = quality_data(d.at("quality"), &start);
     nlohmann::json conv = nlohmann::json::array();
@@ -271,6 +323,8 @@ nlohmann::json report_data(const fs::path& dir) {
     if (fs::exists(dir / "alignment" / "grasps.csv")) R["alignment"] = alignment_data(dir / "alignment" / "grasps.csv", ids);
   } else if (kind == "evaluate") {
     const nlohmann::json e = read_json(dir / "evaluation.json");
+    quality_raw = e;
+    capture = e.value("capture", nlohmann::json(nullptr));
     R["quality"] = quality_data(e, nullptr);
     std::snprintf(b, sizeof b, "evaluation on %s: Q = %.4f, %d of %d grasps succeeded", e.at("engine").get<std::string>().c_str(),
                   e.at("Q").get<double>(), e.at("evaluation").at("success").get<int>(), e.at("evaluation").at("grasps").get<int>());
@@ -297,6 +351,8 @@ nlohmann::json report_data(const fs::path& dir) {
   } else {
     throw InputError((dir / "source.json").string() + ": kind '" + kind + "': design, evaluate, align or compare expected");
   }
+  R["answer"] = answer_data(quality_raw.is_null() ? nullptr : &quality_raw, capture.is_null() ? nullptr : &capture,
+                            R.contains("alignment") ? &R.at("alignment") : nullptr);
   R["summary"] = {{"scenario", src.at("scenario_name")}, {"headline", headline}, {"dir", dir.string()}, {"facts", facts}};
   return R;
 }

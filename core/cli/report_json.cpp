@@ -17,6 +17,7 @@ nlohmann::json quality_json(const QualityReport& q, const Scenario& s) {
           {"objective", s.quality.objective},
           {"score", q.score},
           {"aligned_share", aligned_share(q.evaluation)},
+          {"held_share", held_fraction(q.evaluation, 0.0)},
           {"weights", s.quality.weights},
           {"evaluation", counts_json(q.evaluation)},
           {"robustness", counts_json(q.robustness)},

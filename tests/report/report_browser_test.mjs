@@ -75,7 +75,60 @@ for (const dir of dirs) {
     assert.ok(variance > 50, `3D canvas looks blank (luminance variance ${variance.toFixed(1)})`);
     await page.screenshot({ path: path.join(artifacts, `${name}-loaded.png`), fullPage: true });
 
-    // 2. play advances the replay's frames
+    // 2. the first screen leads with the answer: the 3D view, the held and aligned shares and
+    // the capture table all within the first 900 px, as the data says; nothing wider than the
+    // page, no raw JSON, no number written to more digits than it means
+    const first = await page.evaluate(() => {
+      const inView = (sel) => {
+        const e = document.querySelector(sel);
+        if (!e) return null;
+        const r = e.getBoundingClientRect();
+        return r.top >= 0 && r.bottom <= window.innerHeight + 1;
+      };
+      const text = (sel) => document.querySelector(sel)?.textContent ?? null;
+      return {
+        canvas: inView('#viewer-canvas canvas'), aligned: inView('#answer-aligned'), held: inView('#answer-held'),
+        capture: inView('#capture-table'), alignedText: text('#answer-aligned b'), heldText: text('#answer-held b'),
+        captureRows: document.querySelectorAll('#capture-table tbody tr').length,
+        cells: Object.fromEntries([...document.querySelectorAll('#capture-table tbody tr')].map((tr) =>
+          [tr.cells[0].textContent, [...tr.cells].slice(1).map((td) => td.textContent)])),
+        uncorrected: [...document.querySelectorAll('#uncorrected li')].map((li) => li.textContent),
+        scrollWidth: document.documentElement.scrollWidth, clientWidth: document.documentElement.clientWidth,
+        body: document.body.innerText,
+      };
+    });
+    assert.equal(first.canvas, true, 'the 3D view is not on the first screen');
+    assert.ok(first.scrollWidth <= first.clientWidth, `the page is wider than the window (${first.scrollWidth} > ${first.clientWidth} px)`);
+    assert.doesNotMatch(first.body, /\{"|":/, 'raw JSON on the page');
+    assert.doesNotMatch(first.body, /\d\.\d{7,}/, 'a number written to more digits than it means');
+    const answer = data.answer;
+    if (answer.grasps != null) {
+      assert.equal(first.aligned, true, 'the aligned share is not on the first screen');
+      assert.equal(first.held, true, 'the held share is not on the first screen');
+      assert.equal(first.alignedText, `${Math.round(100 * answer.aligned_share)} %`);
+      assert.equal(first.heldText, `${Math.round(100 * answer.held_share)} %`);
+    }
+    if (answer.capture) {
+      assert.equal(first.capture, true, 'the capture table is not on the first screen');
+      assert.equal(first.captureRows, answer.capture.length, 'one row per TCP axis');
+      const not = answer.capture.filter((c) => !c.correctable);
+      assert.equal(first.uncorrected.length, not.length, 'every axis the fingers cannot correct is listed with its reason');
+      not.forEach((c, k) => assert.ok(first.uncorrected[k].includes(c.reason), `${c.axis}: its reason is not shown`));
+    }
+    if (answer.measured) {
+      // the measured column against the sweeps themselves: the last aligned offset on each side
+      for (const ax of data.alignment.axes) {
+        const plus = ax.samples.filter((s) => s.offset > 0).sort((a, b) => a.offset - b.offset);
+        let reach = 0;
+        for (const s of plus) { if (s.outcome !== 'success') break; reach = s.offset; }
+        assert.equal(answer.measured[ax.axis].reach_plus, reach, `${ax.axis}: measured reach`);
+        const digits = ax.unit === 'deg' ? 1 : 2;
+        assert.match(first.cells[ax.axis][1], new RegExp(`\\+${reach.toFixed(digits).replace('.', '\\.')} `),
+          `${ax.axis}: the page's measured reach`);
+      }
+    }
+
+    // 3. play advances the replay's frames
     const frame0 = await page.evaluate(() => window.ffReport.viewer.frame);
     await page.click('#play');
     await page.waitForFunction((f0) => window.ffReport.viewer.frame > f0 + 5, frame0, { timeout: 15000 });
@@ -84,7 +137,7 @@ for (const dir of dirs) {
     await page.screenshot({ path: path.join(artifacts, `${name}-playing.png`) });
     await page.click('#play');  // pause
 
-    // 3. clicking a grasp in an alignment plot opens it: every axis with a recorded replay
+    // 4. clicking a grasp in an alignment plot opens it: every axis with a recorded replay
     if (data.alignment) {
       let clicked = 0;
       for (const ax of data.alignment.axes) {

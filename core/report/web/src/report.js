@@ -47,11 +47,93 @@ function table(head, rows) {
 }
 const fmt = (v, d = 3) => (typeof v === 'number' && isFinite(v) ? v.toFixed(d) : String(v ?? '–'));
 
-// ---- header and run summary --------------------------------------------------------------
+// ---- header, the answer and the run's details ---------------------------------------------
+// A value as a person reads it: numbers to four significant digits (a parameter of 0.158 mm,
+// not 0.15800000000000003), lists and named values spelled out, never as JSON.
+function plain(v) {
+  if (typeof v === 'number') return Number.isInteger(v) ? String(v) : String(Number(v.toPrecision(4)));
+  if (Array.isArray(v)) return v.map(plain).join(', ');
+  if (v && typeof v === 'object') return Object.entries(v).map(([k, x]) => `${k} = ${plain(x)}`).join(', ');
+  return String(v ?? '–');
+}
+const pct = (share) => (typeof share === 'number' && isFinite(share) ? `${Math.round(100 * share)} %` : '–');
+
 function summaryPanel() {
   const s = R.summary;
-  const rows = Object.entries(s.facts).map(([k, v]) => [k, typeof v === 'object' ? JSON.stringify(v) : String(v)]);
-  return section('summary', `${R.kind} report: ${s.scenario}`, table(['', ''], rows));
+  const rows = Object.entries(s.facts).map(([k, v]) => [k, plain(v)]);
+  return section('summary', 'The run', el('table', { class: 'facts' },
+    el('tbody', {}, ...rows.map(([k, v]) => el('tr', {}, el('th', {}, k), el('td', {}, v))))));
+}
+
+// A side's reach as the page writes it: "−3.0 … +3.0 mm".
+function span(minus, plus, unit) {
+  const d = unit === 'deg' ? 1 : 2;
+  return `−${fmt(minus, d)} … +${fmt(plus, d)} ${unit === 'deg' ? '°' : unit}`;
+}
+
+// The first screen: the fingers on the part in 3D beside what they do — held and aligned
+// shares of the evaluation set, and per TCP axis how far the geometry pushes an offset part
+// back (predicted, capture.hpp) against how far the sweeps stayed aligned (measured), with
+// the reason for every axis the fingers cannot correct.
+function answerPanel() {
+  const A = R.answer || {};
+  const host = el('div', { id: 'viewer-canvas' });
+  const controls = el('div', { id: 'viewer-controls' });
+  selected = el('div', { id: 'selected-grasp' }, 'selected: none (click a grasp in an alignment plot)');
+  const side = el('div', { class: 'answer-side' });
+  if (A.grasps != null) {
+    side.append(el('div', { class: 'shares' },
+      el('div', { class: 'share', id: 'answer-aligned' }, el('b', {}, pct(A.aligned_share)), el('span', {}, 'aligned')),
+      el('div', { class: 'share', id: 'answer-held' }, el('b', {}, pct(A.held_share)), el('span', {}, 'held'))),
+    el('p', { class: 'small' }, `of the ${A.grasps} grasps of the evaluation set (perturbed as the scenario says); ` +
+      `aligned: held and back on the expected pose within the tolerance${A.objective ? `; objective: ${A.objective}` : ''}`));
+  }
+  const cap = A.capture || [];
+  const measured = A.measured || {};
+  const axes = cap.length ? cap.map((c) => c.axis) : Object.keys(measured);
+  if (axes.length) {
+    const rows = axes.map((axis) => {
+      const c = cap.find((x) => x.axis === axis);
+      const m = measured[axis];
+      const unit = c ? c.unit : m.unit;
+      const predicted = !c ? '–' : c.correctable ? span(c.reach_minus, c.reach_plus, unit) : 'not corrected';
+      const seen = m ? span(m.reach_minus, m.reach_plus, unit) : '–';
+      const tr = el('tr', c && !c.correctable ? { class: 'uncorrected' } : {}, el('td', {}, axis), el('td', {}, predicted), el('td', {}, seen));
+      if (c && c.reason) tr.title = c.reason;
+      return tr;
+    });
+    side.append(el('h3', {}, 'Pushed back to the nominal pose'),
+      el('table', { id: 'capture-table' }, el('thead', {}, el('tr', {}, el('th', {}, 'axis'),
+        el('th', {}, 'predicted (geometry)'), el('th', {}, 'measured (sweeps)'))), el('tbody', {}, ...rows)));
+  }
+  if (R.compare) {  // a compare run's answer: how often the engines agree
+    const C = R.compare;
+    side.append(el('h3', {}, 'Engines agree'), el('table', { id: 'agree-table' }, el('tbody', {},
+      ...Object.entries(C.engines).map(([e, r]) => el('tr', {}, el('td', {}, e), el('td', {}, `${fmt(r.success_pct, 1)} % success`))),
+      ...C.pairs.map((p) => el('tr', {}, el('td', {}, p.engines.join(' vs ')), el('td', {}, `same outcome ${fmt(p.same_outcome_pct, 1)} %`))))));
+  }
+  const reasons = cap.filter((c) => !c.correctable).map((c) => el('li', {}, el('b', {}, `${c.axis}: `), c.reason));
+  const sec = el('section', { id: 'answer', class: 'panel' },
+    el('div', { class: 'answer-row' }, el('div', { class: 'answer-view', id: 'viewer' }, host, controls), side),
+    reasons.length ? el('div', { id: 'uncorrected' }, el('h3', {}, 'Axes these fingers cannot correct'), el('ul', {}, ...reasons)) : '',
+    selected,
+    el('p', { class: 'small' }, 'Object (blue), fixture (tan), gripper base (grey) and both fingers (orange, the STL files of this run); ' +
+      'drag to orbit, scroll to zoom, right-drag to pan.' + (axes.length ? ' Predicted: the capture analysis of the finger surfaces at ' +
+      'the nominal grasp; measured: how far each alignment sweep stayed aligned on each side (hover an axis for the analysis\'s ' +
+      'reasoning).' : '')));
+  requestAnimationFrame(() => {
+    try {
+      viewer = new Viewer(host, controls);
+    } catch (e) {
+      host.append(el('p', { class: 'warning' }, 'The 3D view needs WebGL, which this browser does not offer: ' + e.message));
+      return;
+    }
+    const first = R.replay_order[0];
+    if (first) viewer.load(first);
+    else viewer.render();
+    window.ffReport.viewer = viewer;
+  });
+  return sec;
 }
 
 function qualityPanel() {
@@ -246,7 +328,7 @@ class Viewer {
     this.playing = false;
     this.replay = null;
     this.framesShown = 0;  // frames drawn while playing (the browser test reads it)
-    const w = host.clientWidth || 860, h = 520;
+    const w = host.clientWidth || 540, h = 420;
     this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     this.renderer.setPixelRatio(1);
     this.renderer.setSize(w, h);
@@ -419,33 +501,12 @@ class Viewer {
 }
 
 let viewer;
-function viewerPanel() {
-  const host = el('div', { id: 'viewer-canvas' });
-  const controls = el('div', { id: 'viewer-controls' });
-  selected = el('div', { id: 'selected-grasp' }, 'selected: none (click a grasp in an alignment plot)');
-  const sec = section('viewer', '3D view and grasp replays',
-    el('p', {}, 'Object (blue), fixture (tan), gripper base (grey) and both fingers (orange, the STL files of this run). ' +
-      'Drag to orbit, scroll to zoom, right-drag to pan.'), host, controls, selected);
-  requestAnimationFrame(() => {
-    try {
-      viewer = new Viewer(host, controls);
-    } catch (e) {
-      host.append(el('p', { class: 'warning' }, 'The 3D view needs WebGL, which this browser does not offer: ' + e.message));
-      return;
-    }
-    const first = R.replay_order[0];
-    if (first) viewer.load(first);
-    else viewer.render();
-    window.ffReport.viewer = viewer;
-  });
-  return sec;
-}
 
 // ---- the page ----------------------------------------------------------------------------
 function main() {
   const app = document.getElementById('app');
   app.append(el('header', {}, el('h1', {}, `fingerforge — ${R.summary.scenario}`), el('p', {}, R.summary.headline)));
-  for (const p of [summaryPanel(), qualityPanel(), viewerPanel(), convergencePanel(), alignmentPanel(), comparePanel()])
+  for (const p of [answerPanel(), qualityPanel(), convergencePanel(), alignmentPanel(), comparePanel(), summaryPanel()])
     if (p) app.append(p);
   window.ffReport = { plots, data: R, openSample: (axis, i) => openSample(R.alignment.axes.find((a) => a.axis === axis), i) };
 }
