@@ -57,7 +57,8 @@ ff_test(unit_tests unit
   unit/sdk_digest_test.cpp unit/number_text_test.cpp unit/contact_reduction_test.cpp unit/friction_anchors_test.cpp unit/record_io_test.cpp unit/grasp_protocol_test.cpp unit/alignment_criterion_test.cpp)
 target_link_libraries(unit_tests PRIVATE fcl)  # FCL: the exact reference of the contact-geometry tests
 target_link_libraries(unit_tests PRIVATE qhull_r)  # Qhull's whole hull: the reference of W's nearest-facet search
-ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp physics/contact_physics_test.cpp physics/capture_test.cpp)
+ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp physics/contact_physics_test.cpp physics/capture_test.cpp
+  physics/capture_physics_test.cpp)
 add_dependencies(unit_tests test-plugin-good test-plugin-bad-version test-plugin-bad-size test-plugin-bad-interface test-plugin-no-entry test-plugin-duplicate ff-engine-ode ff-fingers-ifm-imprint ff-fingers-pfo-openscad)
 # every engine plugin, built before the tests are listed: the physics tests run once per engine
 # found, and EngineCoverage checks that "found" is every engine this build made

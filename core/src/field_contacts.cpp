@@ -47,6 +47,28 @@ struct Candidate {
 constexpr double kAgree = 0.99863;     // cos 3°
 constexpr double kSmoothNear = 0.99863;  // cos 3°
 
+// Two edges crossing — a peg's rim across a finger's groove edge — have a contact normal
+// perpendicular to both; F's gradient there is the normal of whichever of F's faces is nearer,
+// and with it the contact would push along that face (a finger's flat face beside a groove
+// holding a peg that must slide down the groove's flank). So an edge sample of S is left out
+// where F has a convex edge next to the point q it reaches on F's surface: F's own edge
+// samples inside S carry that contact, with S's gradient (the sampling of both surfaces,
+// above). F has one there if a voxel away from q on some side, across u, its gradient has
+// turned by more than 10° and its surface falls away (φ there above a tenth of the voxel). A
+// concave corner of F (a pocket's floor meeting its chamfer) rises instead: an edge of S pressed
+// into it keeps F's gradient, which is what centres a box in its pocket.
+constexpr double kSmoothAround = 0.98481;  // cos 10°
+bool convex_edge_near(SolidField::Probe& probe, const Vec3& q_F, const Vec3& u_F, double voxel_m) {
+  const Vec3 t1 = u_F.unitOrthogonal(), t2 = u_F.cross(t1);
+  for (const Vec3& t : {t1, Vec3(-t1), t2, Vec3(-t2)}) {
+    const Vec3 p = q_F + voxel_m * t;
+    const Vec3 g = probe.gradient(p);
+    const double len = g.norm();
+    if ((len < 0.5 || g.dot(u_F) < kSmoothAround * len) && probe.phi(p) > 0.1 * voxel_m) return true;
+  }
+  return false;
+}
+
 // How far any point of a solid within the sphere (centre c, radius r, in its own frame) moves
 // between poses X0 and X: X p − X0 p = (R − R0)(p − c) + (X c − X0 c), so at most
 // |X c − X0 c| + ‖R − R0‖·r, and ‖R − R0‖₂ = 2 sin(θ/2) = √(3 − tr R0ᵀR) for the rotation θ
@@ -378,8 +400,13 @@ void FieldContactQuery::collect(int s_body, int f_body, int side, const std::vec
       const Vec3 u_F = g_F / len;
       field = own_F.dot(u_F) >= kAgree;
       if (!field) {
-        const Vec3 q_S = X_FS.inverse() * Vec3(p_F - phi * u_F);  // −φ = depth, along the gradient
-        field = own_probe.phi(q_S) >= -0.5 * phi || smp.near_edge;
+        const Vec3 q_F = p_F - phi * u_F;  // −φ = depth, along the gradient
+        field = own_probe.phi(X_FS.inverse() * q_F) >= -0.5 * phi;
+        if (!field && smp.near_edge) {
+          // an edge of S pressed into F: F's face decides — unless F has an edge there too
+          if (convex_edge_near(probe, q_F, u_F, voxel)) return;
+          field = true;
+        }
       }
     }
     const Vec3 dir_W = X_WB[f_body].linear() * (field ? Vec3(g_F / len) : own_F);

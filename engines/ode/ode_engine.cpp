@@ -508,14 +508,18 @@ class OdeWorld final : public World {
       const ContactPoint& p = points_[i];
       const Vec3 f = contacts_[i].f_a_W;
       const double cap = desc_.mu_between(p.body_a, p.body_b) * std::max(0.0, raw_fn_[i]);
-      const double ft = friction_box_load(f, dir1_[i], p.n_W);
+      // Coulomb's cone: the friction's magnitude, not its larger box component
+      const double box = friction_box_load(f, dir1_[i], p.n_W), ft = (f - f.dot(p.n_W) * p.n_W).norm();
       const double slack = kTol * cap + kTolAbs_N;
       const Vec3 v = slip_velocity(p);
+      const bool slips = v.norm() > kSlip_m_s;
       bool off = ft > cap + slack;
-      if (!off && ft < cap - slack) off = v.norm() > kSlip_m_s;
+      if (!off && ft < cap - slack) off = slips;
       if (off) holds = false;
       aim_point(i, v);
-      bound_N_[i] = cap;
+      // a sticking point held beyond μ·N in a corner of its box: the box shrunk so that a
+      // friction in that direction is bounded at μ·N
+      bound_N_[i] = !slips && ft > cap + slack ? cap * box / ft : cap;
     }
     return holds;
   }
