@@ -123,7 +123,8 @@ for (const dir of dirs) {
         for (const s of plus) { if (s.outcome !== 'success') break; reach = s.offset; }
         assert.equal(answer.measured[ax.axis].reach_plus, reach, `${ax.axis}: measured reach`);
         const digits = ax.unit === 'deg' ? 1 : 2;
-        assert.match(first.cells[ax.axis][1], new RegExp(`\\+${reach.toFixed(digits).replace('.', '\\.')} `),
+        const sign = reach > 0 ? '\\+' : '';  // a zero reach is written without a sign
+        assert.match(first.cells[ax.axis][1], new RegExp(`… ${sign}${reach.toFixed(digits).replace('.', '\\.')} `),
           `${ax.axis}: the page's measured reach`);
       }
     }

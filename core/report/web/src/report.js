@@ -68,7 +68,8 @@ function summaryPanel() {
 // A side's reach as the page writes it: "−3.0 … +3.0 mm".
 function span(minus, plus, unit) {
   const d = unit === 'deg' ? 1 : 2;
-  return `−${fmt(minus, d)} … +${fmt(plus, d)} ${unit === 'deg' ? '°' : unit}`;
+  const sign = (v, s) => (v > 0 ? s : '');  // no sign on a zero reach
+  return `${sign(minus, '−')}${fmt(minus, d)} … ${sign(plus, '+')}${fmt(plus, d)} ${unit === 'deg' ? '°' : unit}`;
 }
 
 // The first screen: the fingers on the part in 3D beside what they do — held and aligned
