@@ -112,3 +112,8 @@ endif()
 add_test(NAME Sdk.OutOfTreePluginBuildsAgainstTheInstalledSdkAndRuns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(Sdk.OutOfTreePluginBuildsAgainstTheInstalledSdkAndRuns PROPERTIES LABELS integration TIMEOUT 600)
+
+# No dangling reference: every docs/<name>.md named in the sources and docs exists, and every
+# relative Markdown link resolves (tests/docs/check_links.sh).
+add_test(NAME docs_links COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs_links PROPERTIES LABELS unit)

@@ -1,4 +1,4 @@
-// Each quality index against hand-computed cases (QUALITY-INDICES.md).
+// Each quality index against hand-computed cases (docs/quality.md, after the project brief).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,7 +25,7 @@ GraspRecord record(Outcome o, const std::string& reason = "") {
   return r;
 }
 
-// The primitive wrenches as QUALITY-INDICES.md defines them: per contact, the edges of its
+// The primitive wrenches as docs/quality.md defines them: per contact, the edges of its
 // friction cone for a unit normal force, torques about the centre of mass divided by r.
 std::vector<Eigen::Matrix<double, 6, 1>> primitive_wrenches(const std::vector<WrenchContact>& contacts, double mu, double r, int edges) {
   std::vector<Eigen::Matrix<double, 6, 1>> w;

@@ -1,5 +1,5 @@
 // Which axes a finger pair can correct, and how far: a geometric analysis of the fingers at the
-// nominal grasp, before any simulation (DESIGN.md, "What a finger pair can correct").
+// nominal grasp, before any simulation (docs/quality.md, "What the fingers correct").
 //
 // Closing fingers move a part that arrives off its pose only through slopes under their faces.
 // For an offset d of the grasp along one TCP axis, the analysis closes each finger alone onto

@@ -3,7 +3,7 @@
 // (the mounting interface, finger_mount.hpp). Every number in a preset names the source it came
 // from (a public datasheet, or "fingerforge" for what this project chose, such as the base
 // shape); a value no public source gives is listed under `not_given` and left out, never guessed.
-// docs/grippers.md describes the file; `fingerforge init --gripper NAME` uses it and writes the
+// docs/init.md ("Gripper presets") describes the file; `fingerforge init --gripper NAME` uses it and writes the
 // gripper's URDF from it.
 #pragma once
 #include <filesystem>

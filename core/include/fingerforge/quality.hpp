@@ -1,4 +1,4 @@
-// The gripper quality indices S C R A W T V and the objective Q (QUALITY-INDICES.md,
+// The gripper quality indices S C R A W T V and the objective Q (docs/quality.md,
 // docs/quality.md). Each index lies in [0, 1], higher is better; each is computed by its own
 // small function from grasp records or finger geometry, so that each can be tested alone.
 #pragma once
@@ -38,7 +38,7 @@ struct CoverageRadii {
 int distinct_grasps(const std::vector<Pose>& X_OT, const CoverageRadii& r);
 double coverage(const std::vector<Pose>& grasps, const std::vector<bool>& held, const CoverageRadii& r);
 
-/// A: how strongly the gripper forces one pose (see QUALITY-INDICES.md). `X_TO_held` are the
+/// A: how strongly the gripper forces one pose (see docs/quality.md). `X_TO_held` are the
 /// object poses in the TCP frame of the held grasps, `X_TO_expected` the nominal result; the
 /// spread that doing nothing would leave is 2σ/√12 for a uniform perturbation of half-width σ,
 /// σ for a Gaussian one.

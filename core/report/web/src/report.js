@@ -15,7 +15,7 @@ import './report.css';
 
 const R = window.FF_REPORT;
 const OUTCOME_COLOUR = { success: '#2a9d3f', misaligned: '#e9a21b', failure: '#c0392b' };
-// What every index measures (QUALITY-INDICES.md, docs/quality.md): shown beside the values.
+// What every index measures (docs/quality.md): shown beside the values.
 const INDEX_MEANING = {
   S: 'success: share of the evaluation set held (simulation failures left out)',
   C: 'coverage: distinct held approaches / distinct approaches (1 mm / 15° / 15° neighbourhoods)',
