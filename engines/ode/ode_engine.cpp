@@ -45,6 +45,7 @@ struct Settings {
   bool guess_pressed;         // and a point pressed last step, its friction guessed, is pressed again (the same check)
   bool guess_passes;          // and Coulomb's further passes start from the pass before (the same check)
   bool check_guesses;         // every solve a guess found is solved again with every row bounded, and compared (tests)
+  bool friction_cone;         // Coulomb's passes bound a sticking point's friction by its cone, not its box's corner
   int sleep_steps;            // a body still for this many steps sleeps (0: never; docs/engines.md, ODE)
   double sleep_speed_m_s;     // "still": slower than this
   double sleep_spin_rad_s;    // and turning slower than this
@@ -60,6 +61,7 @@ const std::vector<SettingSpec<Settings>>& settings_table() {
                                          {"coulomb_solves", "4", 1, 16, 1, &Settings::coulomb_solves},
                                          {"friction_patch_deg", "0", 0, 45, 3.14159265358979323846 / 180, &Settings::patch_angle_rad},
                                          {"guess_friction", "1", 0, 1, 1, &Settings::guess_friction},
+                                         {"friction_cone", "0", 0, 1, 1, &Settings::friction_cone},
                                          {"guess_pressed", "1", 0, 1, 1, &Settings::guess_pressed},
                                          {"guess_passes", "1", 0, 1, 1, &Settings::guess_passes},
                                          {"check_guesses", "0", 0, 1, 1, &Settings::check_guesses},
@@ -494,8 +496,12 @@ class OdeWorld final : public World {
   // friction directions alone, a pyramid. Its first axis follows the point's slip (aim_point), so
   // a slipping point's friction is μ·N against its slip as Coulomb's law says; with fixed axes a
   // point slipping across both got up to √2 μN, and a ring contact spinning in the fingers 4/π of
-  // its torsion (ContactPhysics.TorsionalFriction…). A sticking point keeps its axes: where
-  // it holds, the pyramid's corners let it hold up to √2 μN diagonally.
+  // its torsion (ContactPhysics.TorsionalFriction…). A sticking point keeps its axes, so where
+  // it holds the box's corners allow up to √2 μN diagonally (a peg on a groove's rim at
+  // tan 23.6° = 0.44 > μ 0.4 stayed put, its points' friction at 0.57 of their normal force).
+  // With `friction_cone` such a point is off Coulomb's law too, and its next pass shrinks its
+  // box so that a friction in that direction is bounded at μN: the rim peg then slides in, at
+  // 1.4–2.4× the time (docs/engines.md), which is why it is not the default.
   static constexpr double kTol = 0.1, kTolAbs_N = 1e-3, kSlip_m_s = 1e-4;
   static constexpr double kTolArm_m = 1e-3;  // the torsion's absolute tolerance: kTolAbs_N at 1 mm
   bool coulomb_holds() {
@@ -508,8 +514,8 @@ class OdeWorld final : public World {
       const ContactPoint& p = points_[i];
       const Vec3 f = contacts_[i].f_a_W;
       const double cap = desc_.mu_between(p.body_a, p.body_b) * std::max(0.0, raw_fn_[i]);
-      // Coulomb's cone: the friction's magnitude, not its larger box component
-      const double box = friction_box_load(f, dir1_[i], p.n_W), ft = (f - f.dot(p.n_W) * p.n_W).norm();
+      // the friction's load: its larger box component, or with `friction_cone` its magnitude
+      const double box = friction_box_load(f, dir1_[i], p.n_W), ft = set_.friction_cone ? (f - f.dot(p.n_W) * p.n_W).norm() : box;
       const double slack = kTol * cap + kTolAbs_N;
       const Vec3 v = slip_velocity(p);
       const bool slips = v.norm() > kSlip_m_s;
@@ -517,9 +523,9 @@ class OdeWorld final : public World {
       if (!off && ft < cap - slack) off = slips;
       if (off) holds = false;
       aim_point(i, v);
-      // a sticking point held beyond μ·N in a corner of its box: the box shrunk so that a
-      // friction in that direction is bounded at μ·N
-      bound_N_[i] = !slips && ft > cap + slack ? cap * box / ft : cap;
+      // with `friction_cone`, a sticking point held beyond μ·N in a corner of its box: the box
+      // shrunk so that a friction in that direction is bounded at μ·N
+      bound_N_[i] = set_.friction_cone && !slips && ft > cap + slack ? cap * box / ft : cap;
     }
     return holds;
   }

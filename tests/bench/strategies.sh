@@ -24,7 +24,9 @@ for s in cube bracket heatshield; do
   done
 done
 python3 - "$out" "$budget" "$grasps" <<'PY'
-import json, os, subprocess, sys, platform
+import json, os, sys
+sys.path.insert(0, "tests/bench")
+import bench_record
 out, budget, grasps = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 times = {}
 for line in open(os.path.join(out, "times")):
@@ -43,14 +45,8 @@ for (s, alg, step), wall in times.items():
                  "best_aligned": best["counts"].get("success", 0), "grasps": grasps, "best_Q": round(best["Q"], 4),
                  "best_params": {k: round(v, 3) for k, v in best["params"].items()},
                  "curve": [c for c in curve if c["k"] in (1, 5, 10, 15, 20, 25, 30, 40, 50, 60) or c["k"] == len(curve)]})
-commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True, text=True).stdout.strip()
-record = {"bench": "strategies", "commit": commit + ("+dirty" if dirty else ""), "machine": f"{platform.node()} {os.cpu_count()} cores",
-          "date": subprocess.run(["date", "-u", "+%Y-%m-%dT%H:%MZ"], capture_output=True, text=True).stdout.strip(),
-          "budget": budget, "grasps": grasps, "objective": "aligned", "rows": rows}
-os.makedirs("tests/bench/results", exist_ok=True)
-with open("tests/bench/results/strategies.json", "w") as f:
-    json.dump(record, f, indent=1)
+record = {**bench_record.header("strategies"), "budget": budget, "grasps": grasps, "objective": "aligned", "rows": rows}
+bench_record.write(record)
 print(f"# strategies: {budget} evaluations of {grasps} grasps, objective aligned ({record['commit']}, {record['machine']})")
 print(f"{'scenario':<11} {'strategy':<22} {'step':>4}  aligned after k = 10 / 20 / {budget}   best Q   wall")
 for r in rows:

@@ -11,6 +11,7 @@
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/meshes.hpp"
 #include "fingerforge/mesh_io.hpp"
+#include "fingerforge/registry.hpp"
 #include "engine_test.hpp"
 #include "test_support.hpp"
 
@@ -66,12 +67,11 @@ TEST_P(CapturePhysics, APocketWithAFunnelCentresABoxWithinItsReachAndNotBeyond) 
 // tan 30° = 0.58 > μ) 24 mm wide at the face: from anywhere on the flanks — offsets of 1 to 7 mm,
 // where the peg touches the flanks 5 mm to each side of its axis — it slides to the bottom.
 // The same groove 14 mm wide at the face: offset 3 mm, the peg's side meets the groove's rim
-// 4 mm from its axis, where its own normal is inclined asin(4/10) = 23.6° (tan 0.44 > μ 0.4,
-// and > 0.3): it slides in off the rim. Offset 5 mm, it meets the rim 2 mm from its axis, at
-// 11.5° (tan 0.20 < μ): wedged on the rims, it stays. At a rim both edges cross (the peg's top
-// circle and the groove's edge), whose normal is neither face's: core leaves the part's edge
-// sample there out (field_contacts.cpp), and ODE bounds a sticking point's friction by Coulomb's
-// cone, not its box's corner (√2 μN), without which the peg stayed 3 mm off on the rim.
+// 4 mm from its axis, where its own normal is inclined asin(4/10) = 23.6° (tan 0.44 > μ 0.3):
+// it slides in off the rim. Offset 5 mm, it meets the rim 2 mm from its axis, at 11.5°
+// (tan 0.20 < μ): wedged on the rims, it stays. At a rim two edges cross (the peg's top circle
+// and the groove's edge), whose normal is neither face's: core leaves the part's edge sample
+// there out (field_contacts.cpp), without which ODE held the peg 2.9 mm off on the rim.
 namespace {
 std::string v_groove(double half_width_mm) {
   const std::string a = std::to_string(half_width_mm);
@@ -93,14 +93,27 @@ TEST_P(CapturePhysics, APegSlidesToTheGroovesBottomFromAnywhereOnItsFlanks) {
 
 TEST_P(CapturePhysics, APegOnTheGroovesRimSlidesInIffTheRimIsSteeperThanFriction) {
   test::TempDir dir;
-  for (double mu : {0.3, 0.4}) {
-    SCOPED_TRACE(mu);
-    Scenario s = load_scenario(test::scenario("peg"));
-    s.material.mu_finger_object = mu;
-    const GraspSimulator sim = simulator(s, scad_pair(dir, "narrow-groove", v_groove(7)));
-    EXPECT_LE(std::abs(final_y_mm(sim, s, 3.0)), 0.3) << "on the rim at 23.6°, tan 0.44 > μ: it slides in";
-    EXPECT_NEAR(std::abs(final_y_mm(sim, s, 5.0)), 5.0, 0.3) << "on the rims at 11.5°, tan 0.20 < μ: wedged";
-  }
+  Scenario s = load_scenario(test::scenario("peg"));
+  s.material.mu_finger_object = 0.3;
+  const GraspSimulator sim = simulator(s, scad_pair(dir, "narrow-groove", v_groove(7)));
+  EXPECT_LE(std::abs(final_y_mm(sim, s, 3.0)), 0.3) << "on the rim at 23.6°, tan 0.44 > μ: it slides in";
+  EXPECT_NEAR(std::abs(final_y_mm(sim, s, 5.0)), 5.0, 0.3) << "on the rims at 11.5°, tan 0.20 < μ: wedged";
+}
+
+// At μ 0.4 the rim's tan 0.44 is 9 % above friction. ODE bounds each friction direction of a
+// sticking point alone (a box), so the box's corner lets the rim hold up to √2 μN: by default it
+// keeps the peg 3 mm off, its points' friction at 0.57 of their normal force. With
+// `friction_cone` Coulomb's passes bound such a point by its cone and the peg slides in; the
+// setting costs 1.4–2.4× the time of a grasp (docs/engines.md), which is why it is off.
+TEST(OdeFrictionCone, APegOnARimSteeperThanFrictionBy9PercentSlidesInWithTheCone) {
+  test::TempDir dir;
+  Scenario s = load_scenario(test::scenario("peg"));
+  s.material.mu_finger_object = 0.4;
+  const auto engine = Registry::global().create<Engine>("ode");
+  const FingerPair groove = scad_pair(dir, "narrow-groove", v_groove(7));
+  const GraspSimulator cone = test::simulator_for(*engine, s, groove, {{"friction_cone", "1"}});
+  EXPECT_LE(std::abs(final_y_mm(cone, s, 3.0)), 0.3) << "on the rim at 23.6°, tan 0.44 > μ 0.4: it slides in";
+  EXPECT_NEAR(std::abs(final_y_mm(cone, s, 5.0)), 5.0, 0.3) << "on the rims at 11.5°: wedged";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllEngines, CapturePhysics, ::testing::ValuesIn(test::engine_names()), test::engine_param_name);
