@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
-#include <limits>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -138,33 +137,24 @@ nlohmann::json alignment_data(const fs::path& csv, const std::set<std::string>& 
 
 // How far the sweeps of an alignment run stayed aligned on each side of the nominal grasp, per
 // axis: the last offset towards each side up to which every grasp ended in success (0 when
-// the first one off the nominal did not), and the sweep's step there. The report sets it beside
-// the capture analysis's prediction (capture.hpp), which is what the capture test checks too.
+// the first one off the nominal did not). The report sets it beside the capture analysis's
+// prediction (capture.hpp), as the capture test does.
 nlohmann::json measured_reach(const nlohmann::json& alignment) {
   nlohmann::json out = nlohmann::json::object();
   for (const nlohmann::json& ax : alignment.at("axes")) {
-    std::vector<std::pair<double, bool>> s;
+    std::vector<std::pair<double, bool>> s;  // (offset, aligned), nearest the nominal first on each side
     for (const nlohmann::json& x : ax.at("samples")) s.emplace_back(x.at("offset").get<double>(), x.at("outcome") == "success");
-    std::sort(s.begin(), s.end());
+    std::sort(s.begin(), s.end(), [](const auto& a, const auto& b) { return std::abs(a.first) < std::abs(b.first); });
     auto reach = [&](double sign) {
-      double r = 0, step = std::numeric_limits<double>::infinity(), last = 0;
-      bool open = true;
-      for (std::size_t k = 0; k < s.size(); ++k) {
-        const auto& [off, ok] = sign > 0 ? s[k] : s[s.size() - 1 - k];
-        const double d = sign * off;
-        if (d <= 0) continue;
-        step = std::min(step, d - last);
-        last = d;
-        if (!open) continue;
-        if (!ok) open = false;
-        else r = d;
+      double r = 0;
+      for (const auto& [off, ok] : s) {
+        if (sign * off <= 0) continue;
+        if (!ok) break;
+        r = sign * off;
       }
-      return std::pair{r, std::isfinite(step) ? step : 0.0};
+      return r;
     };
-    const auto [minus, step_minus] = reach(-1);
-    const auto [plus, step_plus] = reach(+1);
-    out[ax.at("axis").get<std::string>()] = {{"reach_minus", minus}, {"reach_plus", plus}, {"step", std::max(step_minus, step_plus)},
-                                             {"unit", ax.at("unit")}};
+    out[ax.at("axis").get<std::string>()] = {{"reach_minus", reach(-1)}, {"reach_plus", reach(+1)}, {"unit", ax.at("unit")}};
   }
   return out;
 }

@@ -21,11 +21,10 @@ namespace {
 
 class CapturePhysics : public test::EngineTest {};
 
+// Both fingers the same solid (the mount mirrors the right one).
 FingerPair scad_pair(const test::TempDir& dir, const std::string& name, const std::string& code) {
-  const auto file = dir / (name + ".scad");
-  test::write_text(file, code);
   FingerPair f;
-  f.left = f.right = load_solid(file, name);
+  f.left = f.right = test::scad_solid(dir, name, code);
   f.description = name;
   return f;
 }

@@ -26,12 +26,6 @@ constexpr double kDeg = std::numbers::pi / 180;
 
 class ContactPhysics : public test::EngineTest {};
 
-TriMesh scad_solid(const test::TempDir& dir, const std::string& name, const std::string& code) {
-  const auto file = dir / (name + ".scad");
-  test::write_text(file, code);
-  return load_solid(file, name);
-}
-
 std::string num(double v) { return std::to_string(v); }
 
 }  // namespace
@@ -52,7 +46,7 @@ FingerPair v_groove_fingers(const test::TempDir& dir) {
                               " translate([0,0,-51]) linear_extrude(52) polygon([[1," + num(-y1) + "],[" + num(-D) +
                               ",0],[1," + num(y1) + "]]); }";
   FingerPair vv;
-  vv.left = vv.right = scad_solid(dir, "vfinger", vfinger);
+  vv.left = vv.right = test::scad_solid(dir, "vfinger", vfinger);
   vv.description = "v-groove 30°";
   return vv;
 }
@@ -177,7 +171,7 @@ TEST(OdePressedGuess, TheGraspEndsWhereItEndsWithBoundedNormalsToRounding) {
 namespace {
 Scenario thin_wall_scenario(const test::TempDir& dir) {
   Scenario s = load_scenario(test::scenario("peg"));
-  const TriMesh wall = scad_solid(dir, "wall", "translate([-1,-20,0]) cube([2,40,40]);");
+  const TriMesh wall = test::scad_solid(dir, "wall", "translate([-1,-20,0]) cube([2,40,40]);");
   write_stl(dir / "wall.stl", wall);
   s.object.mesh = dir / "wall.stl";
   s.object.mass_kg = 0.05;
@@ -251,7 +245,7 @@ TEST(OdeGuessCheck, EverySolveAGuessFoundIsItsBoundedProblemsSolution) {
 // 1 % of it: the imprint's surface gives no spurious force.
 TEST_P(ContactPhysics, ImprintAtRestReturnsThePressingForce) {
   test::TempDir dir;
-  const TriMesh finger = scad_solid(dir, "imprint",
+  const TriMesh finger = test::scad_solid(dir, "imprint",
                                     "difference() { translate([-15,-15,-20]) cube([15,30,40]);"
                                     " rotate([0,0,0]) translate([0,0,-25]) cylinder(r=8, h=50, $fn=180); }");
   ModelDesc d;
@@ -319,8 +313,8 @@ struct FlywheelPinch {
   ModelDesc d;
   std::vector<Pose> X_WB;
   explicit FlywheelPinch(const test::TempDir& dir) {
-    const TriMesh wheel = scad_solid(dir, "wheel", "rotate([0,90,0]) cylinder(r=15, h=10, center=true, $fn=120);");
-    const TriMesh tube = scad_solid(dir, "tube",
+    const TriMesh wheel = test::scad_solid(dir, "wheel", "rotate([0,90,0]) cylinder(r=15, h=10, center=true, $fn=120);");
+    const TriMesh tube = test::scad_solid(dir, "tube",
                                     "rotate([0,90,0]) difference() { cylinder(r=10, h=20, center=true, $fn=120);"
                                     " cylinder(r=9.5, h=22, center=true, $fn=120); }");
     d.time_step_s = 0.001;

@@ -27,12 +27,6 @@ bool same(const GraspRecord& a, const GraspRecord& b) {
          a.X_TO_final.matrix() == b.X_TO_final.matrix() && a.error_mm == b.error_mm;
 }
 
-TriMesh scad_solid(const test::TempDir& dir, const std::string& name, const std::string& code) {
-  const auto file = dir / (name + ".scad");
-  test::write_text(file, code);
-  return load_solid(file, name);
-}
-
 }  // namespace
 
 TEST_P(EngineGrasp, PinchHoldsWhenFrictionExceedsWeight) {
@@ -199,7 +193,7 @@ TEST_P(EngineGrasp, ConcaveUChannelWithFlatFingers) {
   // A U-channel (concave: decomposed into several boxes) pinched across one wall.
   test::TempDir dir;
   Scenario s = load_scenario(test::scenario("cube"));
-  const TriMesh u = scad_solid(dir, "uchannel",
+  const TriMesh u = test::scad_solid(dir, "uchannel",
                                "difference() { translate([-15,-15,0]) cube([30,30,25]); translate([-12,-16,3]) cube([24,32,30]); }");
   test::write_text(dir / "u.stl", "");
   write_stl(dir / "u.stl", u);
@@ -223,7 +217,7 @@ TEST_P(EngineGrasp, VGrooveFingersHoldThePegInTheGroove) {
   const std::string vfinger =
       "difference() { translate([-10,-10,-50]) cube([10,20,50]);"
       " translate([0,0,-51]) rotate([0,0,45]) translate([-5,-5,0]) cube([10,10,52]); }";
-  TriMesh v = scad_solid(dir, "vfinger", vfinger);
+  TriMesh v = test::scad_solid(dir, "vfinger", vfinger);
   FingerPair vv;
   vv.left = vv.right = v;
   vv.description = "v-groove";

@@ -1,5 +1,6 @@
 #include "test_support.hpp"
 
+#include "fingerforge/meshes.hpp"
 #include "fingerforge/scenario.hpp"
 
 #include <sys/wait.h>
@@ -40,6 +41,12 @@ ShellRun run_shell(const std::string& command_line) {
 
 void write_text(const std::filesystem::path& p, const std::string& text) {
   std::ofstream(p, std::ios::binary) << text;
+}
+
+TriMesh scad_solid(const TempDir& dir, const std::string& name, const std::string& code) {
+  const auto file = dir / (name + ".scad");
+  write_text(file, code);
+  return load_solid(file, name);
 }
 
 std::filesystem::path source_dir() { return FF_SOURCE_DIR; }

@@ -32,8 +32,12 @@ std::filesystem::path scenario(const std::string& name);  ///< scenarios/<name>/
 
 namespace ff {
 struct Scenario;
+struct TriMesh;
 }
 namespace ff::test {
+/// The closed solid an OpenSCAD program makes, written as DIR/NAME.scad and rendered (the tests'
+/// finger and part shapes written as code).
+TriMesh scad_solid(const TempDir& dir, const std::string& name, const std::string& code);
 /// Sets `fingers.<dotted path>` of a loaded scenario's plugin sections to the YAML `value` (a
 /// scalar or a flow map), creating maps on the way, replacing a key in place (file order kept).
 void set_section(Scenario& s, const std::string& dotted_path, const std::string& yaml_value);

@@ -1,5 +1,5 @@
-// The gripper quality indices S C R A W T V and the objective Q (docs/quality.md,
-// docs/quality.md). Each index lies in [0, 1], higher is better; each is computed by its own
+// The gripper quality indices S C R A W T V and the objective Q (docs/quality.md, after the
+// project brief's definitions). Each index lies in [0, 1], higher is better; each is computed by its own
 // small function from grasp records or finger geometry, so that each can be tested alone.
 #pragma once
 #include <map>
