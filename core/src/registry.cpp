@@ -81,8 +81,10 @@ void Registry::scan(const std::vector<std::filesystem::path>& folders) {
 }
 
 bool Registry::load(const std::filesystem::path& file) {
+  std::string declared_name;
+  int declared_kind = 0;
   auto refuse = [&](const std::string& reason) {
-    refusals_.push_back({file, reason});
+    refusals_.push_back({file, reason, declared_name, declared_kind});
     return false;
   };
   void* h = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -97,6 +99,12 @@ bool Registry::load(const std::filesystem::path& file) {
     return refuse("no entry point '" FINGERFORGE_PLUGIN_ENTRY_NAME "' (not a fingerforge plugin)");
   }
   const ff_plugin_descriptor* d = entry();
+  if (d && d->api_version == FINGERFORGE_PLUGIN_API_VERSION && d->descriptor_size == sizeof(ff_plugin_descriptor)) {
+    // the layout is ours: the declared name and kind can be read, so that a request for this
+    // plugin by name is told why it was refused (copied now: the strings die with dlclose)
+    declared_name = d->name ? d->name : "";
+    declared_kind = d->kind;
+  }
   std::ostringstream why;
   if (!d) {
     why << "entry point returned no descriptor";
@@ -173,9 +181,19 @@ std::string Registry::known_names(PluginKind kind) const {
 
 const PluginInfo& Registry::require(PluginKind kind, const std::string& name) const {
   if (const PluginInfo* p = find(kind, name)) return *p;
+  for (const auto& r : refusals_)
+    if (r.kind == static_cast<int>(kind) && r.name == name)
+      throw InputError(std::string(to_string(kind)) + " '" + name + "' was found at " + r.path.string() +
+                       " but refused: " + r.reason);
   const std::string known = known_names(kind);
+  // a refused plugin whose descriptor could not be read might be the one asked for: say where
+  std::string unreadable;
+  for (const auto& r : refusals_)
+    if (r.kind == 0) unreadable += (unreadable.empty() ? "" : ", ") + r.path.string();
   throw InputError(std::string("unknown ") + to_string(kind) + " '" + name + "'; known: " +
-                   (known.empty() ? "(none found; see `fingerforge plugins`)" : known));
+                   (known.empty() ? "(none found; see `fingerforge plugins`)" : known) +
+                   (unreadable.empty() ? "" : "; refused without a readable name: " + unreadable +
+                                                  " (`fingerforge plugins` says why)"));
 }
 
 }  // namespace ff

@@ -150,6 +150,20 @@ TEST(Distributed, EvaluateUnderMpiIsByteIdenticalToThreads) {
   expect_same_outputs(d / "threads", d / "mpi");
 }
 
+// A log of an mpirun run says so first: how many ranks and how many threads each.
+TEST(Distributed, FirstLineNamesRanksTimesThreads) {
+  REQUIRE_MPI();
+  ff::test::TempDir d;
+  const Outcome mpi = sh(kMpirun + kBin + " evaluate " + scen("bracket") + " --method pfo --grasps 6 --threads 1 -o " +
+                         (d / "mpi").string());
+  ASSERT_EQ(mpi.code, 0) << mpi.err;
+  EXPECT_EQ(mpi.err.rfind("mpi: 3 ranks x 1 threads", 0), 0u) << mpi.err;
+  const Outcome plain = sh(kBin + " evaluate " + scen("bracket") + " --method pfo --grasps 6 --threads 1 -o " +
+                           (d / "plain").string());
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("ranks x"), std::string::npos) << plain.err;
+}
+
 TEST(Distributed, AlignSweepSubsetUnderMpiIsByteIdentical) {
   REQUIRE_MPI();
   ff::test::TempDir d;

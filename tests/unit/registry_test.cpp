@@ -103,6 +103,46 @@ TEST(Registry, UnknownNameListsKnownOnes) {
   }
 }
 
+// Asking by name for a plugin that was found but refused says so, with its path and the reason,
+// instead of "unknown engine 'stale-engine'" (which sends the user looking for a missing file).
+TEST(Registry, RequestForARefusedPluginNamesItsPathAndWhy) {
+  Registry r;
+  r.load(plugin("test-plugin-good"));
+  r.load(plugin("test-plugin-bad-interface"));
+  try {
+    r.require(PluginKind::Engine, "stale-engine");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("engine 'stale-engine' was found at " + plugin("test-plugin-bad-interface").string()),
+              std::string::npos) << what;
+    EXPECT_NE(what.find("of the engine interface"), std::string::npos) << what;
+  }
+  // the same name asked as another kind is unknown there, listing that kind's plugins
+  try {
+    r.require(PluginKind::Optimizer, "stale-engine");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown optimizer 'stale-engine'; known: test-good"), std::string::npos) << e.what();
+  }
+}
+
+// A plugin of another API version has a descriptor whose fields cannot be trusted, so its name
+// is not read; an unknown name then still points at that file.
+TEST(Registry, UnknownNameMentionsPluginsRefusedUnread) {
+  Registry r;
+  r.load(plugin("test-plugin-bad-version"));
+  try {
+    r.require(PluginKind::Engine, "future");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("unknown engine 'future'"), std::string::npos) << what;
+    EXPECT_NE(what.find("refused without a readable name: " + plugin("test-plugin-bad-version").string()),
+              std::string::npos) << what;
+  }
+}
+
 TEST(Registry, BuildTreeEnginesAreFound) {
   const Registry& r = Registry::global();
   EXPECT_NE(r.find(PluginKind::Engine, "ode"), nullptr);

@@ -30,6 +30,10 @@ struct PluginInfo {
 struct PluginRefusal {
   std::filesystem::path path;
   std::string reason;
+  /// The name and kind the plugin declares, when its descriptor has this fingerforge's layout
+  /// (API version and size match) so that they can be read; empty and 0 otherwise.
+  std::string name;
+  int kind = 0;
 };
 
 class Engine;
