@@ -44,6 +44,8 @@ add_library(fingerforge STATIC
   src/engine_features.cpp
   src/yaml_fields.cpp
   src/alignment_criterion.cpp
+  src/alignment_readings.cpp
+  src/engine_comparison.cpp
   src/scenario.cpp
   src/depth_image.cpp
   src/solid_field.cpp
@@ -87,7 +89,7 @@ target_compile_definitions(fingerforge PRIVATE
   FF_GRIPPERS_SOURCE_DIR="${FF_GRIPPERS_SOURCE_DIR}" FF_GRIPPERS_INSTALL_DIR="${FF_GRIPPERS_INSTALL_DIR}")
 install(DIRECTORY ${FF_GRIPPERS_SOURCE_DIR}/ DESTINATION share/fingerforge/grippers FILES_MATCHING PATTERN "*.yaml")
 
-add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/alignment_readings.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp cli/replays.cpp cli/html_report.cpp cli/cmd_init.cpp)
+add_executable(fingerforge-cli cli/main.cpp cli/common.cpp cli/cmd_plugins.cpp cli/cmd_mesh.cpp cli/cmd_validate.cpp cli/cmd_simulate.cpp cli/cmd_fingers.cpp cli/cmd_scene.cpp cli/cmd_evaluate.cpp cli/cmd_align.cpp cli/cmd_design.cpp cli/cmd_compare.cpp cli/svg_plot.cpp cli/progress.cpp cli/report_json.cpp cli/session.cpp cli/mpi_run.cpp cli/shard.cpp cli/replays.cpp cli/html_report.cpp cli/cmd_init.cpp)
 set_target_properties(fingerforge-cli PROPERTIES OUTPUT_NAME fingerforge RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(fingerforge-cli PRIVATE fingerforge CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(fingerforge-cli PRIVATE FF_BUILD_ID="${FF_BUILD_ID}"

@@ -54,7 +54,8 @@ endfunction()
 
 ff_test(unit_tests unit
   unit/mesh_io_test.cpp unit/mesh_test.cpp unit/scenario_test.cpp unit/registry_test.cpp unit/depth_image_test.cpp unit/contact_geometry_test.cpp unit/quality_test.cpp
-  unit/sdk_digest_test.cpp unit/number_text_test.cpp unit/contact_reduction_test.cpp unit/friction_anchors_test.cpp unit/record_io_test.cpp unit/grasp_protocol_test.cpp unit/alignment_criterion_test.cpp)
+  unit/sdk_digest_test.cpp unit/number_text_test.cpp unit/contact_reduction_test.cpp unit/friction_anchors_test.cpp unit/record_io_test.cpp unit/grasp_protocol_test.cpp unit/alignment_criterion_test.cpp
+  unit/engine_comparison_test.cpp unit/documented_defaults_test.cpp)
 target_link_libraries(unit_tests PRIVATE fcl)  # FCL: the exact reference of the contact-geometry tests
 target_link_libraries(unit_tests PRIVATE qhull_r)  # Qhull's whole hull: the reference of W's nearest-facet search
 ff_test(physics_tests physics physics/physics_test.cpp physics/grasp_test.cpp physics/contact_physics_test.cpp physics/capture_test.cpp

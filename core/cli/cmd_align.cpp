@@ -17,17 +17,11 @@
 #include "session.hpp"
 #include "svg_plot.hpp"
 #include "align_experiment.hpp"
-#include "alignment_readings.hpp"
+#include "fingerforge/alignment_readings.hpp"
 #include "html_report.hpp"
 #include "replays.hpp"
 
 namespace ff::cli {
-namespace {
-
-std::string unit_of(const std::string& axis) { return axis.size() == 3 ? "deg" : "mm"; }
-
-}  // namespace
-
 AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv, int every, const std::filesystem::path& dir,
                                   const std::filesystem::path& replays_dir) {
   std::vector<SweepAxis> sweeps;
@@ -44,15 +38,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
   for (const SweepAxis& s : session.scenario.sweeps)
     if (wanted.empty() || std::find(wanted.begin(), wanted.end(), s.axis) != wanted.end()) sweeps.push_back(s);
   if (sweeps.empty()) throw InputError(session.scenario.file.string() + ": experiments.sweeps: the scenario defines no sweeps");
-  std::vector<GraspSample> samples;
-  for (const GraspSample& g : sweep_grasps(session.scenario.X_OT_nominal, sweeps)) samples.push_back(g);
-  if (every > 1) {
-    std::vector<GraspSample> kept;
-    std::map<std::string, int> index;
-    for (const GraspSample& g : samples)
-      if (index[g.axis]++ % every == 0) kept.push_back(g);
-    samples = kept;
-  }
+  const std::vector<GraspSample> samples = every_kth_per_axis(sweep_grasps(session.scenario.X_OT_nominal, sweeps), every);
   std::vector<Pose> grasps;
   for (const GraspSample& g : samples) grasps.push_back(g.X_OT);
   Progress progress("align " + session.scenario.name, grasps.size());
@@ -71,7 +57,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
   std::ostringstream csv;
   csv << "axis,offset,unit,outcome,reason,pose_error_mm,pose_error_deg";
   for (const AlignmentReading& rd : readings) csv << ",outcome_" << rd.name;
-  for (const char* a : kTcpAxes) csv << ",error_" << a << (std::string(a).size() == 3 ? "_deg" : "_mm");
+  for (const char* a : kTcpAxes) csv << ",error_" << a << "_" << axis_unit(a);
   csv << '\n';
   struct Group {
     Rates scenario;
@@ -86,7 +72,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     std::string reason = r.outcome == Outcome::Failure ? r.reason_class() : "";
     char line[256];
     std::snprintf(line, sizeof line, "%s,%.6g,%s,%s,%s,%.6g,%.6g", samples[i].axis.c_str(), samples[i].offset,
-                  unit_of(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
+                  axis_unit(samples[i].axis).c_str(), to_string(r.outcome), reason.c_str(), r.error_mm, r.error_deg);
     csv << line;
     for (std::size_t k = 0; k < R; ++k) csv << ',' << to_string(by_reading[k][i]);
     const bool judged = r.held() && expected;  // a pose error exists
@@ -98,7 +84,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     }
     csv << '\n';
     if (!per_axis.count(samples[i].axis)) per_axis[samples[i].axis] = blank();
-    for (Group* g : {&per_axis[samples[i].axis], samples[i].axis.size() == 3 ? &angle : &position, &total}) {
+    for (Group* g : {&per_axis[samples[i].axis], angular_axis(samples[i].axis) ? &angle : &position, &total}) {
       g->scenario.add(r.outcome);
       for (std::size_t k = 0; k < R; ++k) g->reading[k].add(by_reading[k][i]);
       if (judged) g->beyond.add(e, criterion);
@@ -145,7 +131,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     std::snprintf(b, sizeof b, " | %.1f |\n", g.scenario.pct(g.scenario.f));
     table << b;
   };
-  for (const auto& [a, g] : per_axis) row(a + " (" + unit_of(a) + ")", g);
+  for (const auto& [a, g] : per_axis) row(a + " (" + axis_unit(a) + ")", g);
   row("position offsets", position);
   row("angle offsets", angle);
   row("total", total);
@@ -171,7 +157,7 @@ AlignmentRun alignment_experiment(Session& session, const std::string& axes_csv,
     std::vector<std::size_t> idx;
     for (std::size_t i = 0; i < samples.size(); ++i)
       if (samples[i].axis == sw.axis) idx.push_back(i);
-    Panel p{sw.axis, "offset (" + unit_of(sw.axis) + ")", "% of grasps", 0, 100,
+    Panel p{sw.axis, "offset (" + axis_unit(sw.axis) + ")", "% of grasps", 0, 100,
             {{"success", "#2a9d3f", {}, {}}, {"misaligned", "#e9a21b", {}, {}}, {"failure", "#c0392b", {}, {}}}};
     // the strict success beside the scenario's when its free axes make them differ
     if (A.free.any()) p.series.push_back({"success, strict", "#7fc99a", {}, {}});

@@ -10,8 +10,9 @@
 #include <filesystem>
 #include <sstream>
 
-#include "alignment_readings.hpp"
 #include "common.hpp"
+#include "fingerforge/alignment_readings.hpp"
+#include "fingerforge/engine_comparison.hpp"
 #include "fingerforge/engine_features.hpp"
 #include "fingerforge/sdk/error.hpp"
 #include "fingerforge/evaluation.hpp"
@@ -25,17 +26,6 @@
 #include "svg_plot.hpp"
 
 namespace ff::cli {
-namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(std::floor(q * (v.size() - 1) + 0.5)))];
-}
-int index_of(Outcome o) { return o == Outcome::Success ? 0 : o == Outcome::Misaligned ? 1 : 2; }
-const char* const kOutcomes[3] = {"success", "misaligned", "failure"};
-
-}  // namespace
 
 Command add_compare_command(CLI::App& app) {
   auto* sub = app.add_subcommand("compare", "Run the same grasps on several engines and compare outcomes and poses");
@@ -67,44 +57,23 @@ Command add_compare_command(CLI::App& app) {
             if (*experiment == "evaluation") {
               for (const auto& g : perturbed_grasps(s.X_OT_nominal, s.quality.evaluation, session.seed)) samples.push_back(g);
             } else {
-              std::map<std::string, int> k;
-              for (const auto& g : sweep_grasps(s.X_OT_nominal, s.sweeps))
-                if (k[g.axis]++ % *every == 0) samples.push_back(g);
+              samples = every_kth_per_axis(sweep_grasps(s.X_OT_nominal, s.sweeps), *every);
             }
             if (samples.empty()) throw InputError(s.file.string() + ": no grasps for the " + *experiment + " experiment");
             std::vector<Pose> grasps;
             for (const auto& g : samples) grasps.push_back(g.X_OT);
 
-            struct PerEngine {
-              std::string name, contact_handling;
-              std::vector<GraspRecord> records;
-              std::vector<std::vector<Outcome>> by_reading;  // [reading][grasp], alignment_readings.hpp
-              std::vector<Rates> reading_rates;              // [reading]
-              double wall_s = 0;
-              std::vector<PhysicsCheck> checks;
-            };
-            std::vector<PerEngine> runs;
+            std::vector<EngineRun> runs;
             // every engine judged by each reading (strict, the scenario's free axes, code weights)
             // against its own nominal grasp
             const std::vector<AlignmentReading> readings = alignment_readings(s.alignment);
             for (const std::string& name : names) {
-              auto engine = Registry::global().create<Engine>(name);
               // Settings belong to the engine that the scenario configures; others run with defaults.
               const auto settings = name == engine_name_of(s) ? session.engine_settings : std::map<std::string, std::string>{};
-              const GraspSimulator sim(*engine, session.model, settings);
-              PerEngine r;
-              r.name = name;
-              r.contact_handling = engine->contact_handling();
               Progress progress("compare " + s.name + " on " + name, grasps.size());
-              const auto t0 = std::chrono::steady_clock::now();
-              sim.nominal_record();
-              r.records = sim.run_batch(grasps, session.threads, [&](std::size_t d) { progress.update(d); });
-              r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+              runs.push_back(run_on_engine(name, session.model, settings, grasps, session.threads, readings,
+                                           [&](std::size_t d) { progress.update(d); }));
               progress.finish();
-              r.by_reading = outcomes_by_reading(r.records, sim.expected_pose(), readings);
-              for (const auto& outcomes : r.by_reading) r.reading_rates.push_back(rates_of(outcomes));
-              r.checks = analytic_checks(*engine, settings, Registry::global().require(PluginKind::Engine, name).has("stiction"));
-              runs.push_back(std::move(r));
             }
 
             nlohmann::json j{{"scenario", s.name},
@@ -118,7 +87,7 @@ Command add_compare_command(CLI::App& app) {
                << (session.threads ? std::to_string(session.threads) + " threads" : std::string("all cores"))
                << ") |\n|---|---|---|---|---|---|\n";
             nlohmann::json per_engine = nlohmann::json::object();
-            for (const PerEngine& r : runs) {
+            for (const EngineRun& r : runs) {
               const OutcomeCounts c = count_outcomes(r.records);
               nlohmann::json checks = nlohmann::json::array();
               for (const PhysicsCheck& pc : r.checks)
@@ -143,7 +112,7 @@ Command add_compare_command(CLI::App& app) {
             md << " |\n|---";
             for (std::size_t k = 0; k < readings.size(); ++k) md << "|---";
             md << "|\n";
-            for (const PerEngine& r : runs) {
+            for (const EngineRun& r : runs) {
               md << "| " << r.name;
               for (const Rates& rt : r.reading_rates) {
                 char b[32];
@@ -155,7 +124,7 @@ Command add_compare_command(CLI::App& app) {
             md << "\n";
             j["engines"] = per_engine;
             md << "\n## Analytic checks\n\n| engine | check | measured | expected | tolerance | |\n|---|---|---|---|---|---|\n";
-            for (const PerEngine& r : runs)
+            for (const EngineRun& r : runs)
               for (const PhysicsCheck& pc : r.checks) {
                 char row[300];
                 std::snprintf(row, sizeof row, "| %s | %s | %.4g %s | %.4g | ±%.3g | %s |\n", r.name.c_str(), pc.name.c_str(),
@@ -166,29 +135,17 @@ Command add_compare_command(CLI::App& app) {
             nlohmann::json pairs = nlohmann::json::array();
             for (std::size_t a = 0; a < runs.size(); ++a)
               for (std::size_t b = a + 1; b < runs.size(); ++b) {
-                int same = 0, confusion[3][3] = {};
-                std::vector<double> dmm, ddeg;
-                for (std::size_t i = 0; i < grasps.size(); ++i) {
-                  const GraspRecord &ra = runs[a].records[i], &rb = runs[b].records[i];
-                  const int ia = index_of(ra.outcome), ib = index_of(rb.outcome);
-                  ++confusion[ia][ib];
-                  same += ia == ib;
-                  if (ra.held() && rb.held()) {
-                    const PoseDistance d = pose_distance(ra.X_TO_final, rb.X_TO_final);
-                    dmm.push_back(d.linear_m * 1e3);
-                    ddeg.push_back(d.angular_rad * 180 / 3.14159265358979323846);
-                  }
-                }
+                const EnginePair pair = compare_pair(runs[a], runs[b]);
+                const auto& confusion = pair.confusion;
+                const std::vector<double>&dmm = pair.pose_difference_mm, &ddeg = pair.pose_difference_deg;
                 nlohmann::json conf = nlohmann::json::object();
-                for (int x = 0; x < 3; ++x)
-                  for (int y = 0; y < 3; ++y) conf[kOutcomes[x]][kOutcomes[y]] = confusion[x][y];
-                const double same_pct = 100.0 * same / static_cast<double>(grasps.size());
+                for (std::size_t x = 0; x < 3; ++x)
+                  for (std::size_t y = 0; y < 3; ++y) conf[kOutcomeNames[x]][kOutcomeNames[y]] = confusion[x][y];
+                const double same_pct = pair.same_pct();
                 nlohmann::json same_by_reading = nlohmann::json::object();
                 std::string same_text;
                 for (std::size_t k = 0; k < readings.size(); ++k) {
-                  int n = 0;
-                  for (std::size_t i = 0; i < grasps.size(); ++i) n += runs[a].by_reading[k][i] == runs[b].by_reading[k][i];
-                  const double pct = 100.0 * n / static_cast<double>(grasps.size());
+                  const double pct = pair.same_pct_by_reading[k];
                   same_by_reading[readings[k].name] = pct;
                   char t[160];
                   std::snprintf(t, sizeof t, "%s%s %.1f %%", same_text.empty() ? "" : ", ", reading_label(readings[k]).c_str(), pct);
@@ -210,8 +167,8 @@ Command add_compare_command(CLI::App& app) {
                               quantile(ddeg, 0.5), quantile(dmm, 0.95), quantile(ddeg, 0.95), runs[a].name.c_str(),
                               runs[b].name.c_str());
                 md << head;
-                for (int x = 0; x < 3; ++x)
-                  md << "| " << kOutcomes[x] << " | " << confusion[x][0] << " | " << confusion[x][1] << " | " << confusion[x][2] << " |\n";
+                for (std::size_t x = 0; x < 3; ++x)
+                  md << "| " << kOutcomeNames[x] << " | " << confusion[x][0] << " | " << confusion[x][1] << " | " << confusion[x][2] << " |\n";
                 md << "\nSame outcome under each alignment reading: " << same_text << ".\n";
               }
             j["pairs"] = pairs;
@@ -224,16 +181,13 @@ Command add_compare_command(CLI::App& app) {
                 Panel p{sw.axis, sw.angular() ? "offset (deg)" : "offset (mm)", "success %", 0, 100, {}};
                 for (std::size_t e = 0; e < runs.size(); ++e) {
                   Series ser{runs[e].name, colours[e % 4], {}, {}};
-                  std::vector<std::size_t> idx;
+                  std::vector<Outcome> along;
                   for (std::size_t i = 0; i < samples.size(); ++i)
-                    if (samples[i].axis == sw.axis) idx.push_back(i);
-                  for (std::size_t k = 0; k < idx.size(); ++k) {
-                    int n = 0, ok = 0;
-                    for (std::size_t q = k >= 5 ? k - 5 : 0; q <= std::min(idx.size() - 1, k + 5); ++q, ++n)
-                      ok += runs[e].records[idx[q]].outcome == Outcome::Success;
-                    ser.x.push_back(samples[idx[k]].offset);
-                    ser.y.push_back(100.0 * ok / n);
-                  }
+                    if (samples[i].axis == sw.axis) {
+                      ser.x.push_back(samples[i].offset);
+                      along.push_back(runs[e].records[i].outcome);
+                    }
+                  ser.y = windowed_success_pct(along, 5);
                   p.series.push_back(ser);
                 }
                 panels.push_back(p);
@@ -243,16 +197,16 @@ Command add_compare_command(CLI::App& app) {
             // grasps.csv: every grasp's outcome per engine (the report plots it against the offset)
             std::ostringstream csv;
             csv << "axis,offset,unit";
-            for (const PerEngine& r : runs) csv << ',' << r.name;
+            for (const EngineRun& r : runs) csv << ',' << r.name;
             csv << '\n';
             for (std::size_t i = 0; i < samples.size(); ++i) {
               char head[120];
               const bool evaluation = samples[i].axis.empty();
               std::snprintf(head, sizeof head, "%s,%.6g,%s", evaluation ? "evaluation" : samples[i].axis.c_str(),
                             evaluation ? static_cast<double>(i + 1) : samples[i].offset,
-                            evaluation ? "grasp" : samples[i].axis.size() == 3 ? "deg" : "mm");
+                            evaluation ? "grasp" : axis_unit(samples[i].axis).c_str());
               csv << head;
-              for (const PerEngine& r : runs) csv << ',' << to_string(r.records[i].outcome);
+              for (const EngineRun& r : runs) csv << ',' << to_string(r.records[i].outcome);
               csv << '\n';
             }
             write_file_atomic(dir / "grasps.csv", csv.str());

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <thread>
 
+#include "fingerforge/grasp_sets.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "fingerforge/units.hpp"
 
@@ -38,7 +39,7 @@ nlohmann::json pose7(const Pose& X) {
 
 std::string sweep_label(const std::string& axis, double offset, const GraspRecord& r) {
   char b[160];
-  std::snprintf(b, sizeof b, "sweep %s = %g %s (%s%s%s)", axis.c_str(), offset, axis.size() == 3 ? "deg" : "mm",
+  std::snprintf(b, sizeof b, "sweep %s = %g %s (%s%s%s)", axis.c_str(), offset, axis_unit(axis).c_str(),
                 to_string(r.outcome), r.outcome == Outcome::Failure ? ", " : "",
                 r.outcome == Outcome::Failure ? r.reason_class().c_str() : "");
   return b;

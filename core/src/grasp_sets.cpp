@@ -1,6 +1,7 @@
 #include "fingerforge/grasp_sets.hpp"
 
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "fingerforge/grasp.hpp"
@@ -47,6 +48,15 @@ std::vector<GraspSample> sweep_grasps(const Pose& X_OT_nominal, const std::vecto
     }
   }
   return out;
+}
+
+std::vector<GraspSample> every_kth_per_axis(const std::vector<GraspSample>& samples, int k) {
+  if (k <= 1) return samples;
+  std::vector<GraspSample> kept;
+  std::map<std::string, int> index;
+  for (const GraspSample& g : samples)
+    if (index[g.axis]++ % k == 0) kept.push_back(g);
+  return kept;
 }
 
 }  // namespace ff

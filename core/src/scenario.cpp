@@ -331,7 +331,7 @@ void read_experiments(Fields& f, Scenario& s, const std::filesystem::path&) {
       Fields a = sw.map(key);
       SweepAxis ax;
       ax.axis = axis;
-      const double to_si = axis.size() == 3 ? kDegToRad : kMmToM;
+      const double to_si = ax.angular() ? kDegToRad : kMmToM;
       ax.min = a.number("min") * to_si;
       ax.step = a.number("step") * to_si;
       ax.max = a.number("max") * to_si;

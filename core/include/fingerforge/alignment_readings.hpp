@@ -11,7 +11,7 @@
 
 #include "fingerforge/grasp.hpp"
 
-namespace ff::cli {
+namespace ff {
 
 /// Counts of success / misaligned / failure.
 struct Rates {
@@ -47,4 +47,4 @@ struct BeyondByAxis {
   nlohmann::json json() const;
 };
 
-}  // namespace ff::cli
+}  // namespace ff

@@ -1,6 +1,6 @@
-#include "alignment_readings.hpp"
+#include "fingerforge/alignment_readings.hpp"
 
-namespace ff::cli {
+namespace ff {
 
 void Rates::add(Outcome o) {
   ++n;
@@ -47,4 +47,4 @@ nlohmann::json BeyondByAxis::json() const {
   return j;
 }
 
-}  // namespace ff::cli
+}  // namespace ff
