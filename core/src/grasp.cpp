@@ -6,6 +6,7 @@
 //   spent only where the physics needs it.
 #include "fingerforge/grasp.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -174,7 +175,10 @@ class GraspRun {
     const double travel = s_.gripper.stroke_m / 2;
     double q_prev[2] = {w_->finger_position(0), w_->finger_position(1)};
     const double t_close0 = t_;
-    int rest_steps = 0;
+    // still for kRestWindow_s: counted in steps of this scenario's time step
+    constexpr double kRestWindow_s = 0.020;
+    const long rest_window = std::max(1L, std::lround(kRestWindow_s / dt_));
+    long rest_steps = 0;
     while (true) {
       step();
       const double q[2] = {w_->finger_position(0), w_->finger_position(1)};
@@ -184,7 +188,7 @@ class GraspRun {
       // The hand is at rest when its fingers stop (as in the reference procedure); an object
       // still settling in the fingers is judged by the lift, not by this wait.
       rest_steps = qd < P_.rest_speed_m_s ? rest_steps + 1 : 0;
-      if (rest_steps >= 20 && t_ - t_close0 > 0.02) break;  // 20 ms still
+      if (rest_steps >= rest_window && t_ - t_close0 > kRestWindow_s) break;
       if (t_ - t_close0 > P_.rest_timeout_s) {
         std::ostringstream os;
         os << reason::kSimulation << ": time-out, no rest within " << P_.rest_timeout_s << " s of closing";
@@ -220,12 +224,13 @@ class GraspRun {
   std::optional<Ending> hold_and_classify(const std::optional<Pose>& expected, bool nominal_known) {
     enter(GraspPhase::Hold);
     // Which finger touched the object at the end of the hold is judged over the last
-    // kTouchWindow steps, not from the last step alone: a rigid-contact solver (Bullet's
+    // kTouchWindow_s of it, not from the last step alone: a rigid-contact solver (Bullet's
     // sequential impulses) can push a resting contact exactly out of penetration, so its points
     // vanish for a step and come back in the next (a peg held between flat fingers: 1–8 points
     // step to step). An object that really left a finger does not touch it for the whole window.
     // The contacts at hold are those of the last step in which both fingers touched.
-    constexpr long kTouchWindow = 20;
+    constexpr double kTouchWindow_s = 0.020;
+    const long kTouchWindow = std::max(1L, std::lround(kTouchWindow_s / dt_));  // in this scenario's steps
     const long hold_steps = std::lround(P_.hold_s / dt_);
     long last_touch[2] = {-1, -1};
     for (long i = 0; i < hold_steps; ++i) {

@@ -5,7 +5,9 @@
 // really left a finger has no contact with it for the whole end of the hold.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "fingerforge/grasp.hpp"
 #include "fingerforge/meshes.hpp"
@@ -112,8 +114,12 @@ class ScriptedEngine final : public Engine {
   long hold_steps_;
 };
 
-GraspRecord nominal_with(const TouchPattern& touch) {
-  const Scenario s = load_scenario(test::scenario("cube"));
+// The cube's nominal grasp on the scripted world; `extra` is appended to its scenario text.
+GraspRecord nominal_with(const TouchPattern& touch, const std::string& extra = "") {
+  std::ifstream in(test::scenario("cube"));
+  std::stringstream text;
+  text << in.rdbuf() << extra;
+  const Scenario s = parse_scenario(text.str(), test::scenario("cube"));
   const long hold_steps = std::lround(s.protocol.hold_s / s.protocol.time_step_s);
   const TriMesh object = load_solid(s.object.mesh, "object");
   const auto model = std::make_shared<const GraspModel>(compile_model(s, base_fingers(s), &object));
@@ -168,4 +174,14 @@ TEST(GraspProtocol, PhaseCostsAddUpToTheGrasp) {
   EXPECT_EQ(steps, r.steps);
   EXPECT_LE(wall_ms, r.wall_ms);
   EXPECT_GT(wall_ms, 0.5 * r.wall_ms);  // the phases are the grasp, not a part of it
+}
+
+// The windows are times, not step counts: at a 2 ms step the 20 ms window is 10 steps, so a
+// finger gone for the last 15 steps (30 ms) has lost the object, and one gone for 8 (16 ms) has not.
+TEST(GraspProtocol, TheTouchWindowIsTwentyMillisecondsWhateverTheStep) {
+  const std::string step_2ms = "protocol: {time_step_ms: 2}\n";
+  const GraspRecord lost = nominal_with([](int f, long h, long n) { return f == 1 || h < n - 15; }, step_2ms);
+  EXPECT_EQ(lost.reason, "dropped: the object lost contact with the left finger");
+  const GraspRecord brief = nominal_with([](int f, long h, long n) { return f == 1 || h < n - 8; }, step_2ms);
+  EXPECT_TRUE(brief.held()) << brief.reason;
 }
