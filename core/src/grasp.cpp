@@ -58,7 +58,7 @@ Pose offset_pose(const Vec3& p, const Vec3& w) {
 namespace {
 
 // Body ids in every world the protocol builds.
-constexpr int kFixture = 0, kObject = kObjectBody, kBase = 2, kLeft = 3, kRight = 4;
+constexpr int kFixture = kFixtureBody, kObject = kObjectBody, kBase = kBaseBody, kLeft = kLeftFingerBody, kRight = kRightFingerBody;
 
 BodyDesc static_body(const std::string& name, BodyRole role, const Pose& X) {
   BodyDesc b;

@@ -9,7 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "fingerforge/grasp.hpp"
+#include "fingerforge/grasp_record.hpp"
 
 namespace ff {
 

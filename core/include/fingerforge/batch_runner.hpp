@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include "fingerforge/grasp.hpp"
+#include "fingerforge/grasp_record.hpp"
 
 namespace ff {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include "fingerforge/grasp.hpp"
+#include "fingerforge/grasp_record.hpp"
 
 namespace ff {
 
