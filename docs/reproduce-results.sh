@@ -4,8 +4,9 @@
 # followed by the full alignment sweeps of its best design (1246 bracket, 1526 heatshield
 # grasps), judged strictly, with the scenario's free axes and with the public code's weights
 # (docs/experiments.md). Outputs go to results/<scenario>-<method>/, the plots are copied to
-# docs/results/. About 1 h 45 min on 2 cores for the four PFO and IFM runs; the two co-design runs
-# and the two DIRECT-L runs took 40–112 min each at one thread, three side by side (2026-12-18).
+# docs/results/. On 2 cores: 2.5 min (bracket PFO, IFM) to 7 min (heatshield PFO) per run with
+# its sweeps, 5-9 min per co-design run at one thread; docs/trace-table4.py then traces the
+# differences from the paper on these designs.
 # The co-design (pfo-ifm) runs the same way; a run name ending in @<algorithm> uses that NLopt
 # algorithm instead of Nelder-Mead and skips the sweeps (it compares optimizers on Q alone).
 #   docs/reproduce-results.sh [scenario-method[@algorithm] ...]
