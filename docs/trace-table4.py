@@ -9,7 +9,7 @@ designed, so that every per-axis rate can be read before (the `baseline` row) an
                                            scenario and command are unchanged is kept)
   FF_TRACE_DESIGNS=0 docs/trace-table4.py (the experiments on the runs' designs only, no new designs)
 
-Needs python3-yaml and the runs' designs in results/<run>/design.json (docs/reproduce-results.sh
+Needs python3-yaml and the runs' designs in results/paper/<run>/design.json (docs/reproduce-results.sh
 writes them); each experiment simulates the design's best parameters. Each experiment runs on a copy of the scenario folder (and of scenarios/common) under
 results/trace/<run>/<experiment>/, so the relative paths inside the scenario stay valid; its
 sweeps go to results/trace/<run>/<experiment>/alignment/. The table of every run goes to
@@ -158,7 +158,7 @@ def row(run_name, name, what, summary_path):
 
 def run(run_name):
     scenario, method = run_name.split("-", 1)
-    fingers = os.path.join(ROOT, "results", run_name)
+    fingers = os.path.join(ROOT, "results", "paper", run_name)
     if not os.path.exists(os.path.join(fingers, "design.json")):
         sys.exit(f"trace: {fingers}/design.json missing: run docs/reproduce-results.sh {run_name} first")
     out = []
