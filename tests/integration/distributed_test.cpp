@@ -139,29 +139,18 @@ std::string without_report_path(std::string text) {
 TEST(Distributed, EvaluateUnderMpiIsByteIdenticalToThreads) {
   REQUIRE_MPI();
   ff::test::TempDir d;
-  const std::string args = " -q evaluate " + scen("bracket") + " --method pfo --grasps 30 --threads 1 -o ";
+  const std::string args = " evaluate " + scen("bracket") + " --method pfo --grasps 30 --threads 1 -o ";
   const Outcome one = sh(kBin + args + (d / "threads").string());
   ASSERT_EQ(one.code, 0) << one.err;
   const Outcome mpi = sh(kMpirun + kBin + args + (d / "mpi").string());
   ASSERT_EQ(mpi.code, 0) << mpi.err;
+  // a log of the mpirun run says so first: how many ranks, and how many threads each
+  EXPECT_EQ(mpi.err.rfind("mpi: 3 ranks x 1 threads", 0), 0u) << mpi.err;
+  EXPECT_EQ(one.err.find("ranks x"), std::string::npos) << one.err;
   // stdout too, but for the wall time in its first line ("...: 12.8 s") and the report's path
   // in its last (it names the -o folder)
   EXPECT_EQ(without_report_path(without_wall_time(one.out)), without_report_path(without_wall_time(mpi.out)));
   expect_same_outputs(d / "threads", d / "mpi");
-}
-
-// A log of an mpirun run says so first: how many ranks and how many threads each.
-TEST(Distributed, FirstLineNamesRanksTimesThreads) {
-  REQUIRE_MPI();
-  ff::test::TempDir d;
-  const Outcome mpi = sh(kMpirun + kBin + " evaluate " + scen("bracket") + " --method pfo --grasps 6 --threads 1 -o " +
-                         (d / "mpi").string());
-  ASSERT_EQ(mpi.code, 0) << mpi.err;
-  EXPECT_EQ(mpi.err.rfind("mpi: 3 ranks x 1 threads", 0), 0u) << mpi.err;
-  const Outcome plain = sh(kBin + " evaluate " + scen("bracket") + " --method pfo --grasps 6 --threads 1 -o " +
-                           (d / "plain").string());
-  ASSERT_EQ(plain.code, 0) << plain.err;
-  EXPECT_EQ(plain.err.find("ranks x"), std::string::npos) << plain.err;
 }
 
 TEST(Distributed, AlignSweepSubsetUnderMpiIsByteIdentical) {
