@@ -7,8 +7,8 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <regex>
 #include <sstream>
+#include <vector>
 
 #include "fingerforge/scenario.hpp"
 #include "fingerforge/units.hpp"
@@ -35,20 +35,36 @@ grasp:
   nominal: {xyz_mm: [0, 0, 20], rpy_deg: [180, 0, 0]}
 )";
 
-// docs/scenario.md's tables: the first field of each row (`a.b`) and its default column.
+// docs/scenario.md's tables: the first field of each row (`a.b`) and its default column (the
+// third; "\|" inside a cell is a literal bar). Read by hand: std::regex trips GCC 12's
+// maybe-uninitialized warning under the sanitizers.
 std::map<std::string, std::string> documented_defaults() {
   std::ifstream in(test::source_dir() / "docs" / "scenario.md");
   std::map<std::string, std::string> out;
   std::string line;
-  const std::regex row(R"(^\| `([a-z0-9_.<>]+)`[^|]*\|((?:[^|\\]|\\\|)*)\|([^|]*)\|)");
-  std::smatch m;
-  while (std::getline(in, line))
-    if (std::regex_search(line, m, row)) {
-      std::string d = m[3].str();
-      d.erase(0, d.find_first_not_of(' '));
-      d.erase(d.find_last_not_of(' ') + 1);
-      out[m[1].str()] = d;
+  auto trim = [](std::string t) {
+    t.erase(0, t.find_first_not_of(' '));
+    t.erase(t.find_last_not_of(' ') + 1);
+    return t;
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const std::size_t close = line.find('`', 3);
+    if (close == std::string::npos) continue;
+    std::vector<std::string> cells{""};
+    for (std::size_t i = 1; i < line.size(); ++i) {
+      if (line[i] == '\\' && i + 1 < line.size() && line[i + 1] == '|') {
+        cells.back() += '|';
+        ++i;
+      } else if (line[i] == '|') {
+        cells.emplace_back();
+      } else {
+        cells.back() += line[i];
+      }
     }
+    if (cells.size() < 4) continue;
+    out[line.substr(3, close - 3)] = trim(cells[2]);
+  }
   return out;
 }
 
