@@ -1,14 +1,13 @@
 // fingerforge: the command-line program. Each subcommand lives in its own cmd_*.cpp; this file
 // parses, and chooses where grasp batches run: threads (default), MPI ranks (started by
 // mpirun), one shard of a job array (--shard), or records read back from shards (merge).
-#include <algorithm>
 #include <cstdio>
 #include <string>
-#include <tbb/info.h>
 #include <vector>
 
 #include "common.hpp"
 #include "fingerforge/sdk/error.hpp"
+#include "fingerforge/batch_runner.hpp"
 #include "fingerforge/mesh_io.hpp"
 #include "mpi_run.hpp"
 #include "shard.hpp"
@@ -109,8 +108,7 @@ int run_cli(const std::vector<std::string>& args, MpiScope& mpi, bool merging) {
     // Said first, so that a log shows the run was shared out and how wide: --threads is per rank
     // (0 or absent: every core of the rank's machine; this is rank 0's).
     const CLI::Option* t = chosen->app->get_option_no_throw("--threads");
-    int threads = t && t->count() > 0 ? t->as<int>() : 0;
-    if (threads <= 0) threads = std::max(1, static_cast<int>(tbb::info::default_concurrency()));
+    const int threads = ff::batch_threads(t && t->count() > 0 ? t->as<int>() : 0);
     log("mpi: " + std::to_string(mpi.size()) + " ranks x " + std::to_string(threads) + " threads (rank 0's; each rank its own --threads)");
   }
   if (shard.empty()) return guarded(chosen->run);

@@ -15,7 +15,6 @@ void MpiScope::finalize() {}
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
-#include <tbb/info.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -178,7 +177,7 @@ class MpiBatchRunner final : public BatchRunner {
     return h;
   }
   static int threads_of(const BatchJob& job) {
-    return job.threads > 0 ? job.threads : std::max(1, static_cast<int>(tbb::info::default_concurrency()));
+    return batch_threads(job.threads);
   }
 
   // Rank 0: hands out chunks on demand, simulates chunks itself on a second thread meanwhile.

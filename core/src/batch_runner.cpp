@@ -1,11 +1,14 @@
 #include "fingerforge/batch_runner.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 
 #include "parallel.hpp"
 
 namespace ff {
+
+int batch_threads(int threads) { return threads > 0 ? threads : std::max(1, static_cast<int>(tbb::info::default_concurrency())); }
 
 namespace {
 std::shared_ptr<BatchRunner>& installed() {

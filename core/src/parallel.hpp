@@ -8,12 +8,14 @@
 
 #include <cstddef>
 
+#include "fingerforge/batch_runner.hpp"
+
 namespace ff {
 
 /// Calls job(i) for i in [0, n) on `threads` threads (0: all cores).
 template <class Job>
 void parallel_for_index(std::size_t n, int threads, Job&& job) {
-  const int t = threads > 0 ? threads : static_cast<int>(tbb::info::default_concurrency());
+  const int t = batch_threads(threads);
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(t));
   tbb::parallel_for(std::size_t{0}, n, job);
 }

@@ -36,6 +36,10 @@ class BatchRunner {
   virtual bool agree(bool local) { return local; }
 };
 
+/// The threads a batch asked for `threads` (0: all cores) runs on in this process: `threads`, or
+/// every core TBB may use here (at least 1; under mpirun, those the rank is bound to).
+int batch_threads(int threads);
+
 /// The records of job on this process's threads (the default runner).
 std::vector<GraspRecord> run_on_threads(const BatchJob& job);
 
